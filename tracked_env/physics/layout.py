@@ -1,0 +1,74 @@
+"""Named indices into the state, command and output arrays (never a bare number).
+
+Axes: ISO 8855. World frame x, y horizontal, z up; body frame x forward, y left, z up.
+Orientation: ZYX Euler angles (yaw ``PSI``, then pitch ``THETA``, then roll ``PHI``).
+Left track first everywhere.
+
+Shapes: a state array is ``(N, NX)``, commands ``(N, NU)``, outputs ``(N, NOUT)``.
+"""
+
+# ---- state (N, NX), SI units
+X = 0  # world x of the CoM [m]
+Y = 1  # world y of the CoM [m]
+Z = 2  # CoM height above the ground [m]
+PHI = 3  # roll [rad], positive lowers the right side
+THETA = 4  # pitch [rad], positive lowers the nose
+PSI = 5  # yaw [rad], positive anticlockwise seen from above
+U = 6  # body-x velocity [m/s]
+V = 7  # body-y velocity [m/s]
+W = 8  # body-z velocity [m/s]
+P = 9  # body roll rate [rad/s]
+Q = 10  # body pitch rate [rad/s]
+R = 11  # body yaw rate [rad/s]
+BELT_L = 12  # left belt speed R_s*w_s, transmission output [m/s]
+BELT_R = 13  # right belt speed [m/s]
+NX = 14
+
+POSITION = slice(X, Z + 1)
+ANGLES = slice(PHI, PSI + 1)
+VELOCITY = slice(U, R + 1)  # the six body velocities, the implicit block
+BELTS = slice(BELT_L, BELT_R + 1)
+
+# ---- command (N, NU)
+CMD_L = 0  # commanded left belt speed [m/s]
+CMD_R = 1  # commanded right belt speed [m/s]
+NU = 2
+
+# ---- outputs (N, NOUT), written by the kernel at the end of each control step
+SIDE_SLIP = 0  # beta = atan2(v_h, u_h) of the CoM velocity in the heading frame [rad]
+LAT_ACCEL = 1  # horizontal track force / m, heading-left component [m/s^2]
+LON_ACCEL = 2  # horizontal track force / m, heading-forward component [m/s^2]
+SLIP_L = 3  # left track longitudinal slip (V_belt - u_track)/max(|V_belt|, |u_track|) [-]
+SLIP_R = 4  # right track slip [-]
+MU_L = 5  # mean friction coefficient under the left track's links [-]
+MU_R = 6  # mean friction coefficient under the right track [-]
+STATION_F0 = 7  # ten station forces [N]: left front..rear, then right front..rear
+N_STATIONS = 10
+PEAK_SIDE_SLIP = STATION_F0 + N_STATIONS  # max |beta| over the step's substeps [rad]
+PEAK_ROLL = PEAK_SIDE_SLIP + 1  # max |roll| over the substeps [rad]
+MIN_SIDE_LOAD = PEAK_ROLL + 1  # min over substeps of the lesser side's total load [N]
+STATUS = MIN_SIDE_LOAD + 1  # one of the STATUS_* codes below (stored as float)
+NOUT = STATUS + 1
+STATION_FORCES = slice(STATION_F0, STATION_F0 + N_STATIONS)
+TRACK_SLIP = slice(SLIP_L, SLIP_R + 1)
+TRACK_MU = slice(MU_L, MU_R + 1)
+
+# ---- status codes
+STATUS_OK = 0
+STATUS_NONFINITE = 1  # a state became NaN or inf
+STATUS_RUNAWAY = 2  # a velocity or rate beyond SolverParams guards
+STATUS_PITCH_CHART = 3  # |pitch| beyond SolverParams.max_pitch (Euler singularity)
+STATUS_MESSAGES = {
+    STATUS_OK: "ok",
+    STATUS_NONFINITE: "state became non-finite",
+    STATUS_RUNAWAY: "velocity or angular rate beyond the blow-up guard",
+    STATUS_PITCH_CHART: "pitch beyond the Euler-angle chart (vehicle on end)",
+}
+
+# ---- friction-map metadata (N, NMETA)
+MAP_X0 = 0  # world x of the grid's first cell edge [m]
+MAP_Y0 = 1  # world y of the grid's first cell edge [m]
+MAP_CELL = 2  # cell size [m]
+NMETA = 3
+# Off the grid a point takes the value of the nearest edge cell (clamped), so a
+# 2-cell grid represents a split or a step over the whole plane exactly.

@@ -1,0 +1,146 @@
+"""Python face of the kernels: a batch of N vehicles advanced together.
+
+This is the only caller of the batch kernels; the single env, the vector env and
+the evaluation tools all step vehicles through :class:`VehicleBatch`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from . import layout as L
+from .friction import FrictionMap, stack_maps
+from .kernel import advance_batch_parallel, advance_batch_serial
+from .parameters import VehicleParams, validate
+
+#: Batches at least this large are stepped with ``prange``; smaller ones in one
+#: thread, where the thread start-up would cost more than it saves (measured with
+#: ``python -m eval.bench physics``).
+PARALLEL_MIN_BATCH = 4
+
+
+class NumericalBlowUp(RuntimeError):
+    """The integrator diverged for at least one vehicle; ``indices`` says which."""
+
+    def __init__(self, indices: np.ndarray, codes: np.ndarray):
+        self.indices = indices
+        self.codes = codes
+        what = ", ".join(
+            f"vehicle {i}: {L.STATUS_MESSAGES[int(c)]}" for i, c in zip(indices, codes, strict=True)
+        )
+        super().__init__(f"numerical blow-up ({what})")
+
+
+def settled_state(
+    speed: float = 0.0,
+    x: float = 0.0,
+    y: float = 0.0,
+    yaw: float = 0.0,
+    params: VehicleParams = VehicleParams(),
+) -> np.ndarray:
+    """A (NX,) state at static equilibrium, driving straight at ``speed`` [m/s].
+
+    Level hull with its CoM ``cg_height`` above the ground (each station carries
+    m g / 10), belts turning at ``speed`` so the tracks do not slip.
+    """
+    for name, value in (("speed", speed), ("x", x), ("y", y), ("yaw", yaw)):
+        if not math.isfinite(value):
+            raise ValueError(f"{name} must be finite, got {value!r}")
+    s = np.zeros(L.NX)
+    s[L.X], s[L.Y], s[L.Z], s[L.PSI] = x, y, params.hull.cg_height, yaw
+    s[L.U] = speed
+    s[L.BELT_L] = s[L.BELT_R] = speed
+    return s
+
+
+def substeps_per_step(control_dt: float, substep: float) -> int:
+    """Number of integrator substeps in one control interval; must divide exactly."""
+    if not (math.isfinite(control_dt) and control_dt > 0):
+        raise ValueError(f"control_dt must be a positive number of seconds, got {control_dt!r}")
+    n = round(control_dt / substep)
+    if n < 1 or abs(n * substep - control_dt) > 1e-9 * max(1.0, control_dt):
+        raise ValueError(
+            f"control_dt={control_dt!r} s must be a whole multiple of the substep {substep} s"
+        )
+    return n
+
+
+class VehicleBatch:
+    """N vehicles, their states (N, NX) and outputs (N, NOUT), advanced together.
+
+    ``friction`` is one :class:`FrictionMap` for all, or a sequence of N maps.
+    """
+
+    def __init__(
+        self,
+        n: int,
+        params: VehicleParams = VehicleParams(),
+        friction: FrictionMap | Sequence[FrictionMap] = FrictionMap.uniform(0.84),
+        control_dt: float = 0.1,
+    ):
+        if not (isinstance(n, (int, np.integer)) and n >= 1):
+            raise ValueError(f"number of vehicles must be an int >= 1, got {n!r}")
+        self.n = int(n)
+        self.params = validate(params)
+        self.control_dt = float(control_dt)
+        self.n_sub = substeps_per_step(self.control_dt, params.solver.substep)
+        self.states = np.tile(settled_state(params=params), (self.n, 1))
+        self.outputs = np.zeros((self.n, L.NOUT))
+        self.sim_time = np.zeros(self.n)
+        self.set_friction(friction)
+        self._kernel = (
+            advance_batch_parallel if self.n >= PARALLEL_MIN_BATCH else advance_batch_serial
+        )
+
+    def set_friction(self, friction: FrictionMap | Sequence[FrictionMap]) -> None:
+        """One map for every vehicle, or one per vehicle."""
+        if isinstance(friction, FrictionMap):
+            maps = [friction]
+            self.map_index = np.zeros(self.n, dtype=np.int64)
+        else:
+            maps = list(friction)
+            if len(maps) != self.n or not all(isinstance(m, FrictionMap) for m in maps):
+                raise ValueError(f"friction must be one FrictionMap or {self.n} of them")
+            self.map_index = np.arange(self.n, dtype=np.int64)
+        self.maps = maps
+        self.grids, self.metas = stack_maps(maps)
+
+    def reset(self, index: int, state: np.ndarray) -> None:
+        """Put vehicle ``index`` into ``state`` (NX,) and zero its clock."""
+        state = np.asarray(state, dtype=np.float64)
+        if state.shape != (L.NX,) or not np.all(np.isfinite(state)):
+            raise ValueError(f"state must be a finite array of shape ({L.NX},)")
+        self.states[index] = state
+        self.sim_time[index] = 0.0
+        self.outputs[index] = 0.0
+
+    def step(self, commands: np.ndarray, raise_on_blowup: bool = True) -> np.ndarray:
+        """Advance every vehicle one control interval under belt ``commands`` (N, 2) [m/s].
+
+        Returns the outputs (N, NOUT). A vehicle whose integration diverged keeps its
+        last good state and has a non-zero ``outputs[:, STATUS]``; with
+        ``raise_on_blowup`` a :class:`NumericalBlowUp` is raised instead.
+        """
+        cmd = np.asarray(commands, dtype=np.float64)
+        if cmd.shape != (self.n, L.NU):
+            raise ValueError(f"commands must have shape ({self.n}, {L.NU}), got {cmd.shape}")
+        if not np.all(np.isfinite(cmd)):
+            bad = np.argwhere(~np.isfinite(cmd))[0]
+            raise ValueError(
+                f"commands must be finite; commands[{bad[0]}, {bad[1]}] is {cmd[tuple(bad)]!r}"
+            )
+        cmd = np.ascontiguousarray(cmd)
+        h, s, t, v = self.params
+        self._kernel(
+            self.states, cmd, self.n_sub, h, s, t, v,
+            self.grids, self.metas, self.map_index, self.outputs,
+        )  # fmt: skip
+        self.sim_time += self.control_dt
+        status = self.outputs[:, L.STATUS]
+        if raise_on_blowup and np.any(status != L.STATUS_OK):
+            bad = np.flatnonzero(status != L.STATUS_OK)
+            raise NumericalBlowUp(bad, status[bad].astype(int))
+        return self.outputs
