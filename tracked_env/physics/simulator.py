@@ -13,7 +13,15 @@ import numpy as np
 
 from . import layout as L
 from .friction import FrictionMap, stack_maps
-from .kernel import advance_batch_parallel, advance_batch_serial
+from .kernel import (
+    AUX_F0,
+    N_AUX,
+    N_JSUM,
+    advance_batch_parallel,
+    advance_batch_serial,
+    geometry,
+    rhs,
+)
 from .parameters import VehicleParams, validate
 
 #: Batches at least this large are stepped with ``prange``; smaller ones in one
@@ -144,3 +152,44 @@ class VehicleBatch:
             bad = np.flatnonzero(status != L.STATUS_OK)
             raise NumericalBlowUp(bad, status[bad].astype(int))
         return self.outputs
+
+
+def derivative(
+    state: np.ndarray,
+    command: np.ndarray,
+    params: VehicleParams = VehicleParams(),
+    mu: float | np.ndarray = 0.84,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The kernel's time derivative of one ``state`` (NX,) under ``command`` (2,) [m/s].
+
+    ``mu`` is a friction coefficient for every link, or an array (2, n_links).
+    Returns ``(dstate_dt, station_forces)``: (NX,) in SI units per second and (10,) [N].
+    For analysis and tests; the simulator steps through :class:`VehicleBatch`.
+    """
+    hull, susp, track, _ = validate(params)
+    xs_station, c_station, xs_link, depth = geometry(hull, susp, track)
+    mu_links = np.broadcast_to(np.asarray(mu, dtype=np.float64), (2, xs_link.size)).copy()
+    y = np.ascontiguousarray(state, dtype=np.float64)
+    cmd = np.ascontiguousarray(command, dtype=np.float64)
+    if y.shape != (L.NX,) or cmd.shape != (L.NU,):
+        raise ValueError(f"state must be ({L.NX},) and command ({L.NU},)")
+    dy = np.empty(L.NX)
+    aux = np.empty(N_AUX)
+    jsum = np.empty((2, N_JSUM))
+    rhs(
+        y,
+        cmd,
+        mu_links,
+        hull,
+        susp,
+        track,
+        xs_station,
+        c_station,
+        xs_link,
+        depth,
+        dy,
+        aux,
+        jsum,
+        False,
+    )
+    return dy, aux[AUX_F0 : AUX_F0 + L.N_STATIONS].copy()

@@ -1,0 +1,171 @@
+"""Standard open-ground manoeuvres and their analysis, over the batch simulator.
+
+The paper's responses (Figs 6-10) are steer-step manoeuvres: drive straight in a gear
+at a speed, engage that gear's fixed steer ratio, hold it. Tests, the paper
+reproduction (``python -m eval.paper``) and the env's open course all use these.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from . import layout as L
+from .friction import FrictionMap
+from .parameters import VehicleParams, differential_speeds, gear_table
+from .simulator import VehicleBatch, derivative, settled_state
+
+
+class SteerStep(NamedTuple):
+    """One steer-step case: ``gear`` 1..7 at ``speed`` [m/s] on friction ``mu``."""
+
+    speed: float
+    gear: int = 3
+    mu: float = 0.84
+    steer: int = +1  # +1 left (ISO: positive yaw), -1 right
+    third_gear_ratio: str = "measured"  # or "table" (n = 1.6), see gear_table()
+
+
+@dataclass(frozen=True)
+class ManoeuvreResult:
+    """Time histories, each (n_cases, n_samples), SI units and radians."""
+
+    t: np.ndarray  # (n_samples,) [s]
+    x: np.ndarray
+    y: np.ndarray
+    yaw: np.ndarray
+    roll: np.ndarray
+    pitch: np.ndarray
+    side_slip: np.ndarray
+    speed: np.ndarray
+    yaw_rate: np.ndarray
+    lat_accel: np.ndarray
+    peak_side_slip: np.ndarray
+    peak_roll: np.ndarray
+    status: np.ndarray
+
+    def steady(self, name: str, window: float = 2.0) -> np.ndarray:
+        """Mean of history ``name`` over the final ``window`` seconds, per case."""
+        m = self.t >= self.t[-1] - window
+        return getattr(self, name)[:, m].mean(axis=1)
+
+    def steady_radius(self, window: float = 2.0) -> np.ndarray:
+        """Radius of the CoM path [m] in the final window: speed / |yaw rate|."""
+        m = self.t >= self.t[-1] - window
+        return (self.speed[:, m] / np.abs(self.yaw_rate[:, m])).mean(axis=1)
+
+
+def steer_step(
+    cases: Sequence[SteerStep],
+    steer_on_at: float = 1.0,
+    duration: float = 30.0,
+    sample_dt: float = 0.02,
+    params: VehicleParams = VehicleParams(),
+) -> ManoeuvreResult:
+    """Run every case in one batch: straight at its speed, steer engaged at ``steer_on_at``.
+
+    The vehicle starts settled at the case's speed with its belts turning at that
+    speed; at ``steer_on_at`` [s] the commanded belt speeds step to the controlled
+    differential's (the transmission lag then shapes the response).
+    """
+    if not cases:
+        raise ValueError("steer_step needs at least one case")
+    n = len(cases)
+    maps = [FrictionMap.uniform(c.mu) for c in cases]
+    batch = VehicleBatch(n, params, maps, control_dt=sample_dt)
+    straight = np.empty((n, L.NU))
+    turning = np.empty((n, L.NU))
+    for i, c in enumerate(cases):
+        gear = gear_table(c.third_gear_ratio)[c.gear - 1]
+        batch.reset(i, settled_state(c.speed, params=params))
+        straight[i] = c.speed
+        turning[i] = differential_speeds(c.speed, gear.steer_ratio, c.steer)
+    n_samples = int(round(duration / sample_dt))
+    keys = ("x", "y", "yaw", "roll", "pitch", "side_slip", "speed", "yaw_rate", "lat_accel")
+    hist = {k: np.empty((n, n_samples)) for k in keys + ("peak_side_slip", "peak_roll", "status")}
+    t = (np.arange(n_samples) + 1) * sample_dt
+    for k in range(n_samples):
+        cmd = turning if t[k] - sample_dt >= steer_on_at - 1e-9 else straight
+        out = batch.step(cmd, raise_on_blowup=False)
+        s = batch.states
+        hist["x"][:, k] = s[:, L.X]
+        hist["y"][:, k] = s[:, L.Y]
+        hist["yaw"][:, k] = s[:, L.PSI]
+        hist["roll"][:, k] = s[:, L.PHI]
+        hist["pitch"][:, k] = s[:, L.THETA]
+        hist["speed"][:, k] = np.hypot(s[:, L.U], s[:, L.V])
+        hist["yaw_rate"][:, k] = s[:, L.R]
+        hist["side_slip"][:, k] = out[:, L.SIDE_SLIP]
+        hist["lat_accel"][:, k] = out[:, L.LAT_ACCEL]
+        hist["peak_side_slip"][:, k] = out[:, L.PEAK_SIDE_SLIP]
+        hist["peak_roll"][:, k] = out[:, L.PEAK_ROLL]
+        hist["status"][:, k] = out[:, L.STATUS]
+    return ManoeuvreResult(t=t, **hist)
+
+
+class Mode(NamedTuple):
+    """One oscillatory mode of the linearised hull motion."""
+
+    frequency: float  # undamped natural frequency |lambda| [rad/s]
+    damping_ratio: float  # -Re(lambda)/|lambda| [-]
+    dominant: str  # "bounce", "roll" or "pitch": largest station displacement share
+
+
+#: States linearised by :func:`linear_modes` (X, Y and yaw are cyclic; belts decouple).
+MODE_STATES = (L.Z, L.PHI, L.THETA, L.U, L.V, L.W, L.P, L.Q, L.R)
+
+
+def linear_modes(
+    state: np.ndarray,
+    command: np.ndarray,
+    params: VehicleParams = VehicleParams(),
+    mu: float = 0.84,
+    rel_step: float = 1e-6,
+) -> list[Mode]:
+    """Oscillatory modes of the model linearised about ``state`` under ``command``.
+
+    Central-difference Jacobian of the kernel's derivative over :data:`MODE_STATES`;
+    each complex pair is labelled by which of bounce (z), roll (phi B/2) and pitch
+    (theta L/2) moves the stations most. Sorted by frequency, highest first.
+    """
+    state = np.asarray(state, dtype=np.float64)
+    idx = list(MODE_STATES)
+    jac = np.empty((len(idx), len(idx)))
+    for a, i in enumerate(idx):
+        e = rel_step * max(1.0, abs(state[i]))
+        yp, ym = state.copy(), state.copy()
+        yp[i] += e
+        ym[i] -= e
+        dp, _ = derivative(yp, command, params, mu)
+        dm, _ = derivative(ym, command, params, mu)
+        jac[:, a] = (dp[idx] - dm[idx]) / (2 * e)
+    lam, vec = np.linalg.eig(jac)
+    half_b = 0.5 * params.suspension.track_width
+    half_l = 0.5 * params.suspension.ground_length
+    modes = []
+    for k in np.flatnonzero(lam.imag > 1e-6):
+        share = np.abs(vec[:3, k]) * np.array([1.0, half_b, half_l])
+        modes.append(
+            Mode(
+                float(abs(lam[k])),
+                float(-lam[k].real / abs(lam[k])),
+                ("bounce", "roll", "pitch")[int(np.argmax(share))],
+            )
+        )
+    return sorted(modes, key=lambda m: -m.frequency)
+
+
+def settle_turn(case: SteerStep, duration: float = 30.0, params: VehicleParams = VehicleParams()):
+    """State and command of the steady turn that ``case`` settles into after ``duration`` s."""
+    res_batch = VehicleBatch(1, params, FrictionMap.uniform(case.mu))
+    gear = gear_table(case.third_gear_ratio)[case.gear - 1]
+    cmd = np.array([differential_speeds(case.speed, gear.steer_ratio, case.steer)])
+    start = settled_state(case.speed, params=params)
+    start[L.BELTS] = cmd[0]
+    res_batch.reset(0, start)
+    for _ in range(int(round(duration / res_batch.control_dt))):
+        res_batch.step(cmd)
+    return res_batch.states[0].copy(), cmd[0]
