@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kernel import sample_friction
+from .kernel import sample_friction_many
 from .layout import MAP_CELL, MAP_X0, MAP_Y0, NMETA
 
 #: [-] the largest friction coefficient a map accepts; dry rubber-pad tracks on
@@ -73,9 +73,8 @@ class FrictionMap:
     def mu_at(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
         """Friction at world points, by the kernel's own sampling rule."""
         xs, ys = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
-        meta = self.meta
-        pts = zip(xs.ravel(), ys.ravel(), strict=True)
-        out = np.array([sample_friction(self.grid, meta, a, b) for a, b in pts])
+        out = np.empty(xs.size)
+        sample_friction_many(self.grid, self.meta, xs.ravel().copy(), ys.ravel().copy(), out)
         return out.reshape(xs.shape)
 
     # ---------------------------------------------------------------- constructors

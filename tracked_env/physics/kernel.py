@@ -101,6 +101,13 @@ def sample_friction(grid, meta, x, y):
 
 
 @njit(cache=True)
+def sample_friction_many(grid, meta, xs, ys, out):
+    """:func:`sample_friction` at many points (flat arrays ``xs``, ``ys`` -> ``out``)."""
+    for k in range(xs.shape[0]):
+        out[k] = sample_friction(grid, meta, xs[k], ys[k])
+
+
+@njit(cache=True)
 def geometry(hull, susp, track):
     """Derived layout: station x (5,) [m] front first, at the centres of five equal
     segments of the ground length; station damping (10,) [N s/m], dampers on the first

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+import numpy as np
 from numba import njit
 
 #: Stations per side. [P] Table 2: "Number of Wheel Stations 10", five a side.
@@ -156,22 +157,28 @@ def kinematic_turn_radius(steer_ratio: float, track_width: float = 1.7) -> float
     return 0.5 * track_width * (steer_ratio + 1.0) / (steer_ratio - 1.0)
 
 
-def differential_speeds(mean_speed: float, steer_ratio: float, steer: int) -> tuple[float, float]:
+def differential_speeds(mean_speed, steer_ratio, steer):
     """Belt speeds (left, right) [m/s] from a controlled-differential steer.
 
     The outer track runs at ``2n/(n+1)`` and the inner at ``2/(n+1)`` times the
     commanded mean, so the mean stays ``mean_speed`` and the ratio is ``n``.
     ``steer`` is +1 for a left turn (ISO 8855: positive yaw), -1 right, 0 straight.
+    Scalars give floats; arrays (broadcast together) give arrays.
     """
-    if steer not in (-1, 0, 1):
+    n = np.asarray(steer_ratio, dtype=np.float64)
+    st = np.asarray(steer)
+    if not np.all(np.isin(st, (-1, 0, 1))):
         raise ValueError(f"steer must be -1, 0 or +1, got {steer!r}")
-    if steer_ratio < 1.0 or not math.isfinite(steer_ratio):
+    if not np.all(np.isfinite(n) & (n >= 1.0)):
         raise ValueError(f"steer_ratio must be finite and >= 1, got {steer_ratio!r}")
-    if steer == 0:
-        return mean_speed, mean_speed
-    outer = 2.0 * steer_ratio / (steer_ratio + 1.0) * mean_speed
-    inner = 2.0 / (steer_ratio + 1.0) * mean_speed
-    return (inner, outer) if steer > 0 else (outer, inner)
+    mean = np.asarray(mean_speed, dtype=np.float64)
+    outer = 2.0 * n / (n + 1.0) * mean
+    inner = 2.0 / (n + 1.0) * mean
+    left = np.where(st > 0, inner, np.where(st < 0, outer, mean))
+    right = np.where(st > 0, outer, np.where(st < 0, inner, mean))
+    if left.ndim == 0:
+        return float(left), float(right)
+    return left, right
 
 
 # ---------------------------------------------------------------- validation

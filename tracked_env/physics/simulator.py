@@ -42,6 +42,15 @@ class NumericalBlowUp(RuntimeError):
         super().__init__(f"numerical blow-up ({what})")
 
 
+def _fill_slot(slot: np.ndarray, grid: np.ndarray) -> None:
+    """Copy ``grid`` into the corner of a larger ``slot``, repeating its far edges, which
+    leaves every value of the clamped sampling rule unchanged."""
+    ny, nx = grid.shape
+    slot[:ny, :nx] = grid
+    slot[:ny, nx:] = grid[:, -1:]
+    slot[ny:, :] = slot[ny - 1 : ny, :]
+
+
 def settled_state(
     speed: float = 0.0,
     x: float = 0.0,
@@ -104,7 +113,8 @@ class VehicleBatch:
         )
 
     def set_friction(self, friction: FrictionMap | Sequence[FrictionMap]) -> None:
-        """One map for every vehicle, or one per vehicle."""
+        """One map for every vehicle, or one per vehicle (then :meth:`set_map` can
+        change a vehicle's map alone, e.g. at an episode reset)."""
         if isinstance(friction, FrictionMap):
             maps = [friction]
             self.map_index = np.zeros(self.n, dtype=np.int64)
@@ -116,6 +126,21 @@ class VehicleBatch:
         self.maps = maps
         self.grids, self.metas = stack_maps(maps)
 
+    def set_map(self, index: int, fmap: FrictionMap) -> None:
+        """Give vehicle ``index`` its own friction map, leaving the others' in place."""
+        if len(self.maps) != self.n:  # one shared map so far: give each its own slot
+            self.set_friction([self.maps[0]] * self.n)
+        self.maps[index] = fmap
+        ny, nx = fmap.grid.shape
+        _, sy, sx = self.grids.shape
+        if ny > sy or nx > sx:  # grow every slot, with headroom so this stays rare
+            grids = np.empty((self.n, max(ny, int(1.25 * sy)), max(nx, int(1.25 * sx))))
+            for g in range(self.n):
+                _fill_slot(grids[g], self.grids[g, :sy, :sx])
+            self.grids = grids
+        _fill_slot(self.grids[index], fmap.grid)
+        self.metas[index] = fmap.meta
+
     def reset(self, index: int, state: np.ndarray) -> None:
         """Put vehicle ``index`` into ``state`` (NX,) and zero its clock."""
         state = np.asarray(state, dtype=np.float64)
@@ -124,6 +149,16 @@ class VehicleBatch:
         self.states[index] = state
         self.sim_time[index] = 0.0
         self.outputs[index] = 0.0
+
+    def refresh(self, index: int) -> None:
+        """Recompute vehicle ``index``'s outputs from its state, without advancing time."""
+        i = slice(index, index + 1)
+        g = self.map_index[index]
+        h, s, t, v = self.params
+        advance_batch_serial(
+            self.states[i], self.states[i, L.BELTS].copy(), 0, h, s, t, v,
+            self.grids[g : g + 1], self.metas[g : g + 1], np.zeros(1, np.int64), self.outputs[i],
+        )  # fmt: skip
 
     def step(self, commands: np.ndarray, raise_on_blowup: bool = True) -> np.ndarray:
         """Advance every vehicle one control interval under belt ``commands`` (N, 2) [m/s].

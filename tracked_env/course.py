@@ -1,0 +1,128 @@
+"""The corner course: an approach straight, a circular corner and an exit straight.
+
+A course is a row of floats (named indices below), so a batch of courses is an
+(N, NCOURSE) array and the geometry kernels loop over it. Course frame = world frame:
+the approach starts at the origin heading +x; a left corner (``DIRECTION`` +1) turns
+anticlockwise (ISO 8855). Distances in metres, angles in radians. Lateral error is
+positive to the left of the centreline.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+APPROACH = 0  # approach straight length [m]
+RADIUS = 1  # corner radius of the centreline [m]
+ANGLE = 2  # corner angle, the heading change [rad]
+DIRECTION = 3  # +1 left, -1 right
+EXIT = 4  # exit straight length [m]
+WIDTH = 5  # road width [m]
+NCOURSE = 6
+
+
+def make_course(
+    approach: float, radius: float, angle: float, direction: int, exit: float, width: float
+) -> np.ndarray:
+    """A (NCOURSE,) course row."""
+    row = np.empty(NCOURSE)
+    row[APPROACH], row[RADIUS], row[ANGLE] = approach, radius, angle
+    row[DIRECTION], row[EXIT], row[WIDTH] = direction, exit, width
+    return row
+
+
+@njit(cache=True)
+def course_length(c):
+    """Centreline length [m] from the start to the end of the exit straight."""
+    return c[APPROACH] + c[RADIUS] * c[ANGLE] + c[EXIT]
+
+
+@njit(cache=True)
+def _wrap(a):
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@njit(cache=True)
+def project(c, x, y):
+    """Nearest centreline point of course ``c`` to world point (x, y).
+
+    Returns (s, e, heading, dist): progress along the centreline [m] (negative before
+    the start, beyond the length past the end), signed lateral offset [m] (left +),
+    centreline heading there [rad], and distance to the centreline segment [m].
+    """
+    la, rc, th, d = c[APPROACH], c[RADIUS], c[ANGLE], c[DIRECTION]
+    # approach straight along +x from the origin (unbounded backwards)
+    best_s = x
+    best_e = y
+    best_h = 0.0
+    best_d = abs(y) if x <= la else math.hypot(x - la, y)
+    # corner: centre (la, d rc); the point at turned angle p is C + rc (sin p, -d cos p)
+    cx, cy = la, d * rc
+    dx, dy = x - cx, y - cy
+    r = math.hypot(dx, dy)
+    p = math.atan2(dx, -d * dy)
+    if 0.0 <= p <= th:
+        dist = abs(r - rc)
+        if dist < best_d:
+            best_s, best_e, best_h, best_d = la + rc * p, d * (rc - r), d * p, dist
+    # exit straight from the corner's end, unbounded forwards
+    he = d * th
+    ex = cx + rc * math.sin(th)
+    ey = cy - d * rc * math.cos(th)
+    along = (x - ex) * math.cos(he) + (y - ey) * math.sin(he)
+    lat = -(x - ex) * math.sin(he) + (y - ey) * math.cos(he)
+    dist = abs(lat) if along >= 0.0 else math.hypot(x - ex, y - ey)
+    if dist < best_d:
+        best_s, best_e, best_h, best_d = la + rc * th + along, lat, he, dist
+    return best_s, best_e, best_h, best_d
+
+
+@njit(cache=True)
+def curvature_at(c, s):
+    """Signed centreline curvature [1/m] at progress ``s`` (left turn positive)."""
+    start = c[APPROACH]
+    if start <= s < start + c[RADIUS] * c[ANGLE]:
+        return c[DIRECTION] / c[RADIUS]
+    return 0.0
+
+
+@njit(cache=True)
+def track_vehicles(courses, x, y, yaw, preview, s_out, e_out, herr_out, kappa_out):
+    """For each vehicle b: progress, lateral error, heading error (wrapped, rad) and the
+    curvature at each preview distance ahead [m] (``kappa_out`` (N, len(preview)))."""
+    for b in range(courses.shape[0]):
+        s, e, h, _ = project(courses[b], x[b], y[b])
+        s_out[b] = s
+        e_out[b] = e
+        herr_out[b] = _wrap(yaw[b] - h)
+        for k in range(preview.shape[0]):
+            kappa_out[b, k] = curvature_at(courses[b], s + preview[k])
+
+
+@njit(cache=True)
+def project_points(c, xs, ys, s_out, e_out):
+    """Progress and lateral offset of many points (flattened arrays) on one course."""
+    for k in range(xs.shape[0]):
+        s, e, _, _ = project(c, xs[k], ys[k])
+        s_out[k] = s
+        e_out[k] = e
+
+
+def centreline(c: np.ndarray, step: float = 0.5) -> np.ndarray:
+    """Points (M, 2) [m] along the centreline from start to end, about ``step`` apart."""
+    la, rc, th, d = c[APPROACH], c[RADIUS], c[ANGLE], c[DIRECTION]
+    s = np.linspace(0.0, float(course_length(c)), max(2, int(course_length(c) / step) + 1))
+    pts = np.empty((s.size, 2))
+    a = s <= la
+    pts[a] = np.c_[s[a], np.zeros(a.sum())]
+    b = (s > la) & (s <= la + rc * th)
+    p = (s[b] - la) / rc
+    pts[b] = np.c_[la + rc * np.sin(p), d * rc - d * rc * np.cos(p)]
+    e = s > la + rc * th
+    he = d * th
+    ex, ey = la + rc * math.sin(th), d * rc - d * rc * math.cos(th)
+    along = s[e] - (la + rc * th)
+    pts[e] = np.c_[ex + along * math.cos(he), ey + along * math.sin(he)]
+    return pts

@@ -1,0 +1,86 @@
+"""The env docstring, with its tables generated from the code that defines them."""
+
+from __future__ import annotations
+
+from ..config import KWARGS, OPTIONS, make_config
+from ..task import LOC_KINDS, observation_table
+
+
+def observation_markdown(action_mode: str = "tracks", **kwargs) -> str:
+    """The observation table of an env config as Markdown (README and docstring)."""
+    rows = ["| index | name | unit | scale |", "|---|---|---|---|"]
+    for i, (name, unit, scale) in enumerate(observation_table(make_config(action_mode, **kwargs))):
+        rows.append(f"| {i} | `{name}` | {unit} | {scale:g} |")
+    return "\n".join(rows)
+
+
+ENV_DOC = f"""
+## Description
+
+A CVR(T) skid-steered tracked vehicle (D. J. Purdy's six-degree-of-freedom model) on a
+course of an approach straight, a corner and an exit straight, on variable friction
+(uniform wet-to-dry, a low-friction patch on the corner, split friction, a friction
+step). Get round without spinning out, rolling over or leaving the road.
+
+## Action space
+
+- `CVRT-Corner-v0`: `Box(-1, 1, (2,), float32)`: left and right commanded belt speeds,
+  `action * max_track_speed` m/s. Out-of-range values are clipped to [-1, 1]; NaN,
+  inf or a wrong shape raise `ValueError`.
+- `CVRT-CornerGear-v0`: `MultiDiscrete([7, 3, K])`: gear index 0..6 (gears 1..7),
+  steer index 0 left / 1 straight / 2 right (that gear's fixed steer ratio, a
+  controlled differential), throttle index 0..K-1 (fraction i/(K-1) of the gear's
+  maximum speed; `K = throttle_levels`, default 5). Out-of-range indices raise.
+
+A first-order transmission lag (1 s) lies between command and sprocket.
+
+## Observation space
+
+`Box(-inf, inf, (D,), float32)`; each entry is the quantity divided by its scale.
+Friction is not observed unless `observe_friction=True`: slip is how the driver
+reads the road. `CVRT-Corner-v0`:
+
+{observation_markdown("tracks")}
+
+`CVRT-CornerGear-v0` appends `gear` (1..7), `steer` (+1 left, 0, -1 right) and
+`throttle` (fraction); `observe_friction=True` appends `friction_left`,
+`friction_right`.
+
+## Rewards
+
+Per step: `reward_progress` (0.1 per metre along the centreline),
+`reward_lateral` (-0.5 (e / half width)^2 per second), `reward_loss_of_control`
+(-10, once), `reward_finish` (+10, once). Each term is in `info`.
+
+## Episode end
+
+- Termination: loss of control, kind in `info["loss_of_control"]`, one of
+  {", ".join(f'`"{k}"`' for k in LOC_KINDS)} (judged on the peaks over the step's
+  substeps); unless `terminate_on_loss_of_control=False`. `info["cost"]` is 1.0 on a
+  loss-of-control step.
+- Termination: success (`info["is_success"]`), reaching the end of the exit
+  straight in control.
+- Truncation: the time limit (`max_episode_steps`, 600 steps = 60 s).
+
+Spin-out: |side slip| > `spin_out_side_slip` (0.5236 rad = 30 deg) above 1 m/s.
+Rollover: every station of one side unloaded, or |roll| > `rollover_roll` (40 deg).
+Road departure: the centre of mass beyond the road edge. Numerical: the integrator
+diverged; the state is kept at its last good value, never NaN.
+
+## Arguments
+
+Constructor kwargs (`gymnasium.make(id, **kwargs)`): {", ".join(f"`{k}`" for k in KWARGS)},
+`render_mode` (`"rgb_array"`; `"human"` through `gymnasium.make`). Angles are in
+radians. `reset(seed=..., options=...)` options: {", ".join(f"`{k}`" for k in OPTIONS)}.
+Unknown names and impossible values raise `ValueError` naming them.
+
+## Vectorized environment
+
+`gymnasium.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")` steps
+all N vehicles in one kernel call (same-step autoreset);
+`tracked_env.sb3.make_vec_env(id, n_envs)` is the SB3 `VecEnv` over the same batch.
+
+## Version history
+
+- v0: initial version.
+"""

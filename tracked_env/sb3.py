@@ -1,0 +1,127 @@
+"""Stable-Baselines3 ``VecEnv`` over the native batch (the only module importing SB3).
+
+``make_vec_env(env_id, n_envs)`` gives SB3 the N vehicles of one
+:class:`~tracked_env.envs.CornerVectorEnv`: one kernel call per step, no processes.
+SB3's conventions hold: same-step autoreset, ``infos[i]["terminal_observation"]``,
+``infos[i]["TimeLimit.truncated"]``, the reset info in ``reset_infos``; seeds from
+``seed()`` and options from ``set_options()`` are used at the next ``reset()`` only.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.vec_env import VecEnv, VecMonitor
+
+from .envs.vector_env import CornerVectorEnv
+
+
+def info_rows(info: dict[str, Any], indices) -> list[dict[str, Any]]:
+    """Per-env dicts from a batch ``info`` (dict of arrays), without the ``_key`` masks
+    and the autoreset entries (``final_obs``, ``final_info``)."""
+    indices = list(indices)
+    skip = ("final_obs", "final_info")
+    keys = [k for k in info if not k.startswith("_") and k not in skip]
+    cols = []
+    for k in keys:
+        v = info[k]
+        cols.append(
+            [v[i] for i in indices] if v.ndim > 1 or v.dtype == object else v[indices].tolist()
+        )
+    return [dict(zip(keys, vals, strict=True)) for vals in zip(*cols, strict=True)]
+
+
+class CornerSB3VecEnv(VecEnv):
+    """SB3 ``VecEnv`` adapter around a native vector env (no physics here)."""
+
+    def __init__(self, venv: CornerVectorEnv):
+        self.venv = venv
+        super().__init__(venv.num_envs, venv.single_observation_space, venv.single_action_space)
+        self.render_mode = venv.render_mode
+        self._actions: np.ndarray | None = None
+
+    def reset(self):
+        n = self.num_envs
+        if any(s is not None for s in self._seeds):
+            self.venv._seed(self._seeds)
+        if any(self._options):
+            if any(o != self._options[0] for o in self._options):
+                raise ValueError("per-env reset options must be equal across envs here")
+        options = self._options[0] or None
+        obs, info = self.venv.reset(options=options)
+        self.reset_infos = info_rows(info, range(n))
+        self._reset_seeds()
+        self._reset_options()
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = actions
+
+    def step_wait(self):
+        obs, reward, terminated, truncated, info = self.venv.step(self._actions)
+        done = terminated | truncated
+        infos = info_rows(info, range(self.num_envs))
+        if done.any():
+            final = info["final_info"]
+            for i in np.flatnonzero(done):
+                self.reset_infos[i] = infos[i]
+                row = info_rows(final, [i])[0]
+                row["terminal_observation"] = info["final_obs"][i]
+                row["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+                infos[i] = row
+        for i in np.flatnonzero(~done):
+            infos[i]["TimeLimit.truncated"] = False
+        return obs, reward.astype(np.float32), done, infos
+
+    def close(self) -> None:
+        self.venv.close()
+
+    def get_images(self):
+        frames = self.venv.render()
+        return list(frames) if frames is not None else [None] * self.num_envs
+
+    # The batch is one object: attributes and methods are those of the vector env.
+    def get_attr(self, attr_name: str, indices=None) -> list[Any]:
+        return [getattr(self.venv, attr_name) for _ in self._get_indices(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
+        setattr(self.venv, attr_name, value)
+
+    def env_method(
+        self, method_name: str, *method_args, indices=None, **method_kwargs
+    ) -> list[Any]:
+        return [
+            getattr(self.venv, method_name)(*method_args, **method_kwargs)
+            for _ in self._get_indices(indices)
+        ]
+
+    def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices=None) -> list[bool]:
+        return [False for _ in self._get_indices(indices)]
+
+
+def make_vec_env(
+    env_id: str,
+    n_envs: int = 1,
+    seed: int | None = None,
+    monitor: bool = True,
+    **env_kwargs: Any,
+) -> VecEnv:
+    """An SB3 ``VecEnv`` of ``n_envs`` vehicles of ``env_id`` in one native batch.
+
+    ``seed``: env i is seeded with seed + i at the first reset. ``monitor``: wrap in
+    ``VecMonitor`` (episode return/length, ``is_success`` and ``loss_of_control``
+    recorded), as SB3's own ``make_vec_env`` does with ``Monitor``.
+    """
+    import tracked_env  # noqa: F401  (registers the ids)
+
+    venv = gym.make_vec(
+        env_id, num_envs=n_envs, vectorization_mode="vector_entry_point", **env_kwargs
+    )
+    vec: VecEnv = CornerSB3VecEnv(venv.unwrapped if hasattr(venv, "unwrapped") else venv)
+    if seed is not None:
+        vec.seed(seed)
+    if monitor:
+        vec = VecMonitor(vec, info_keywords=("is_success", "loss_of_control"))
+    return vec

@@ -1,0 +1,113 @@
+"""Friction scenarios: per-episode friction maps over a course, drawn from a generator.
+
+Scenarios (``FrictionConfig.scenarios``):
+
+- ``uniform``: one friction coefficient everywhere, from ``mu`` (wet to dry);
+- ``patch``: a low-friction patch (oil, mud, standing water) over part of the corner,
+  the whole road width;
+- ``split``: one half of the road, left or right of the centreline, slippery (a verge):
+  a vehicle on the centreline has one track on each;
+- ``step``: the friction changes at a point near the corner entry (dry to wet, or
+  wet to dry).
+
+All randomness comes from the generator passed in, so a seeded env repeats.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .config import FrictionConfig
+from .course import ANGLE, APPROACH, RADIUS, WIDTH, centreline, project_points
+from .physics import FrictionMap
+
+#: [m] friction-map margin beyond the road edge on each side. Road departure ends an
+#: episode when the centre of mass leaves the road, so the tracks (0.85 m out) and
+#: the hull stay within this; beyond it the map's edge cells repeat.
+MAP_MARGIN = 4.0
+
+
+def draw_scenario(rng: np.random.Generator, cfg: FrictionConfig) -> str:
+    w = np.asarray(cfg.weights, dtype=float)
+    return str(cfg.scenarios[rng.choice(len(w), p=w / w.sum())])
+
+
+def course_friction(
+    rng: np.random.Generator, cfg: FrictionConfig, course: np.ndarray | None
+) -> tuple[FrictionMap, dict]:
+    """A friction map for one episode on ``course`` (None: the open ground).
+
+    Returns the map and a description (scenario name and its numbers) for ``info``.
+    """
+    scenario = draw_scenario(rng, cfg)
+    mu = float(rng.uniform(*cfg.mu))
+    low = float(rng.uniform(*cfg.low_mu))
+    desc: dict = {"scenario": scenario, "mu": mu}
+    if scenario == "uniform":
+        return FrictionMap.uniform(mu), desc
+    desc["low_mu"] = low
+    if course is None:
+        return _open_ground(rng, scenario, mu, low, desc), desc
+
+    arc = course[RADIUS] * course[ANGLE]
+    entry = course[APPROACH]
+    if scenario == "patch":
+        start = entry + rng.uniform(-5.0, 0.5 * arc)
+        length = rng.uniform(0.3, 0.8) * arc + 5.0
+        desc.update(start_m=start, length_m=length)
+
+        def field(s, e):
+            return np.where((s >= start) & (s < start + length), low, mu)
+
+    elif scenario == "split":
+        side = 1 if rng.random() < 0.5 else -1
+        desc.update(slippery_side="left" if side > 0 else "right")
+
+        def field(s, e):
+            return np.where(side * e > 0.0, low, mu)
+
+    else:  # step
+        at = entry + rng.uniform(-10.0, 10.0)
+        wet_first = bool(rng.random() < 0.5)
+        before, after = (low, mu) if wet_first else (mu, low)
+        desc.update(at_m=at, before_mu=before, after_mu=after)
+
+        def field(s, e):
+            return np.where(s < at, before, after)
+
+    return _course_map(course, field, cfg.cell), desc
+
+
+def _course_map(course: np.ndarray, field, cell: float) -> FrictionMap:
+    """Sample ``field(s, e)`` over a grid covering the course and its margins."""
+    pts = centreline(course, step=cell)
+    pad = 0.5 * course[WIDTH] + MAP_MARGIN
+    xa, ya = pts.min(axis=0) - pad
+    xb, yb = pts.max(axis=0) + pad
+
+    def mu_xy(x, y):
+        xs, ys = np.broadcast_arrays(x, y)
+        s = np.empty(xs.size)
+        e = np.empty(xs.size)
+        project_points(course, xs.ravel().copy(), ys.ravel().copy(), s, e)
+        return field(s, e).reshape(xs.shape)
+
+    return FrictionMap.from_function(mu_xy, (xa, xb), (ya, yb), cell)
+
+
+def _open_ground(rng, scenario: str, mu: float, low: float, desc: dict) -> FrictionMap:
+    """Scenarios on unbounded ground, the vehicle starting at the origin heading +x."""
+    if scenario == "patch":
+        start = float(rng.uniform(10.0, 30.0))
+        length = float(rng.uniform(10.0, 30.0))
+        desc.update(start_m=start, length_m=length)
+        return FrictionMap.patch(mu, low, (start, start + length), (-50.0, 50.0), cell=1.0)
+    if scenario == "split":
+        left_slippery = bool(rng.random() < 0.5)
+        desc.update(slippery_side="left" if left_slippery else "right")
+        return FrictionMap.split(low if left_slippery else mu, mu if left_slippery else low, 0.0)
+    at = float(rng.uniform(10.0, 30.0))
+    wet_first = bool(rng.random() < 0.5)
+    before, after = (low, mu) if wet_first else (mu, low)
+    desc.update(at_m=at, before_mu=before, after_mu=after)
+    return FrictionMap.step(before, after, at)
