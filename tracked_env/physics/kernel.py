@@ -52,6 +52,7 @@ from .layout import (
     SLIP_L,
     STATION_F0,
     STATUS,
+    STATUS_BAD_COMMAND,
     STATUS_NONFINITE,
     STATUS_OK,
     STATUS_PITCH_CHART,
@@ -489,7 +490,9 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
     ``cmd`` (2,): commanded belt speeds [m/s], held over the step. ``grid`` (ny, nx),
     ``meta`` (NMETA,): its friction map, sampled at every link each substep. Writes
     ``out`` (NOUT,): end-of-step outputs, the substeps' peaks, and a status code; on
-    a blow-up the state is left at the last good substep and stepping stops.
+    a blow-up the state is left at the last good substep and stepping stops. A
+    non-finite command leaves the state untouched with STATUS_BAD_COMMAND. Returns
+    the status.
     """
     h = solver.substep
     xs_station, c_station, xs_link, depth = geometry(hull, susp, track)
@@ -502,6 +505,9 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
     amat = np.empty((6, 6))
     gh = ROS2_GAMMA * h
 
+    if not (math.isfinite(cmd[0]) and math.isfinite(cmd[1])):
+        out[STATUS] = STATUS_BAD_COMMAND
+        return STATUS_BAD_COMMAND
     status = check_state(y, solver)
     peak_beta = 0.0
     peak_roll = 0.0
@@ -566,6 +572,7 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
     out[PEAK_ROLL] = max(peak_roll, abs(y[PHI]))
     out[MIN_SIDE_LOAD] = min(min_load, side_loads_min(aux))
     out[STATUS] = status
+    return status
 
 
 @njit(cache=True, parallel=True)

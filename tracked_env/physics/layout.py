@@ -58,11 +58,13 @@ STATUS_OK = 0
 STATUS_NONFINITE = 1  # a state became NaN or inf
 STATUS_RUNAWAY = 2  # a velocity or rate beyond SolverParams guards
 STATUS_PITCH_CHART = 3  # |pitch| beyond SolverParams.max_pitch (Euler singularity)
+STATUS_BAD_COMMAND = 4  # a non-finite command: the vehicle was not advanced
 STATUS_MESSAGES = {
     STATUS_OK: "ok",
     STATUS_NONFINITE: "state became non-finite",
     STATUS_RUNAWAY: "velocity or angular rate beyond the blow-up guard",
     STATUS_PITCH_CHART: "pitch beyond the Euler-angle chart (vehicle on end)",
+    STATUS_BAD_COMMAND: "non-finite command",
 }
 
 # ---- friction-map metadata (N, NMETA)

@@ -167,23 +167,22 @@ class VehicleBatch:
         last good state and has a non-zero ``outputs[:, STATUS]``; with
         ``raise_on_blowup`` a :class:`NumericalBlowUp` is raised instead.
         """
-        cmd = np.asarray(commands, dtype=np.float64)
+        cmd = np.ascontiguousarray(commands, dtype=np.float64)
         if cmd.shape != (self.n, L.NU):
             raise ValueError(f"commands must have shape ({self.n}, {L.NU}), got {cmd.shape}")
-        if not np.all(np.isfinite(cmd)):
+        if not np.isfinite(cmd).all():  # checked before any vehicle moves
             bad = np.argwhere(~np.isfinite(cmd))[0]
             raise ValueError(
                 f"commands must be finite; commands[{bad[0]}, {bad[1]}] is {cmd[tuple(bad)]!r}"
             )
-        cmd = np.ascontiguousarray(cmd)
         h, s, t, v = self.params
-        self._kernel(
+        n_bad = self._kernel(
             self.states, cmd, self.n_sub, h, s, t, v,
             self.grids, self.metas, self.map_index, self.outputs,
         )  # fmt: skip
         self.sim_time += self.control_dt
-        status = self.outputs[:, L.STATUS]
-        if raise_on_blowup and np.any(status != L.STATUS_OK):
+        if n_bad and raise_on_blowup:
+            status = self.outputs[:, L.STATUS]
             bad = np.flatnonzero(status != L.STATUS_OK)
             raise NumericalBlowUp(bad, status[bad].astype(int))
         return self.outputs
