@@ -199,7 +199,8 @@ class CornerTask:
             terms["reward_lateral"] = np.zeros(self.n)
         self.last_reward_terms = terms
         reward = sum(terms.values())
-        stop_on_loc = lost & self.cfg.events.terminate_on_loss_of_control
+        # a numerical failure always ends the episode: its state cannot go on
+        stop_on_loc = (lost & self.cfg.events.terminate_on_loss_of_control) | (loc == "numerical")
         terminated = stop_on_loc | finished
         return self.observe(), reward, terminated
 

@@ -565,7 +565,8 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
                 break
             for i in range(NX):
                 y[i] = y2[i]
-    # outputs from the final (last good) state
+    # outputs from the final (last good) state, on the friction under it now
+    sample_link_friction(y, grid, meta, susp, xs_link, depth, mu)
     rhs(y, cmd, mu, hull, susp, track, xs_station, c_station, xs_link, depth, k1, aux, jsum, False)
     write_outputs(y, aux, hull, out)
     out[PEAK_SIDE_SLIP] = max(peak_beta, abs(aux[AUX_BETA]))
