@@ -34,6 +34,11 @@ def make_course(
 
 
 @njit(cache=True)
+def _norm(a, b):
+    return math.sqrt(a * a + b * b)  # not hypot: these lengths cannot overflow
+
+
+@njit(cache=True)
 def course_length(c):
     """Centreline length [m] from the start to the end of the exit straight."""
     return c[APPROACH] + c[RADIUS] * c[ANGLE] + c[EXIT]
@@ -45,38 +50,51 @@ def _wrap(a):
 
 
 @njit(cache=True)
-def project(c, x, y):
-    """Nearest centreline point of course ``c`` to world point (x, y).
+def course_constants(c):
+    """Per-course constants of :func:`project_with`, computed once per course."""
+    la, rc, th, d = c[APPROACH], c[RADIUS], c[ANGLE], c[DIRECTION]
+    he = d * th  # exit heading
+    ex = la + rc * math.sin(th)  # exit start
+    ey = d * rc - d * rc * math.cos(th)
+    return (la, rc, th, d, math.cos(th), he, ex, ey, math.cos(he), math.sin(he))
+
+
+@njit(cache=True)
+def project_with(k, x, y):
+    """Nearest centreline point to world point (x, y), for ``k = course_constants(c)``.
 
     Returns (s, e, heading, dist): progress along the centreline [m] (negative before
     the start, beyond the length past the end), signed lateral offset [m] (left +),
     centreline heading there [rad], and distance to the centreline segment [m].
     """
-    la, rc, th, d = c[APPROACH], c[RADIUS], c[ANGLE], c[DIRECTION]
+    la, rc, th, d, cos_th, he, ex, ey, che, she = k
     # approach straight along +x from the origin (unbounded backwards)
     best_s = x
     best_e = y
     best_h = 0.0
-    best_d = abs(y) if x <= la else math.hypot(x - la, y)
-    # corner: centre (la, d rc); the point at turned angle p is C + rc (sin p, -d cos p)
-    cx, cy = la, d * rc
-    dx, dy = x - cx, y - cy
-    r = math.hypot(dx, dy)
-    p = math.atan2(dx, -d * dy)
-    if 0.0 <= p <= th:
+    best_d = abs(y) if x <= la else _norm(x - la, y)
+    # corner: centre (la, d rc); the point at turned angle p is C + rc (sin p, -d cos p),
+    # so (dx, -d dy) = r (sin p, cos p), and p in [0, th] (th <= pi) is a sector test
+    dx, dy = x - la, y - d * rc
+    r = _norm(dx, dy)
+    if dx >= 0.0 and -d * dy >= r * cos_th:
         dist = abs(r - rc)
         if dist < best_d:
+            p = math.atan2(dx, -d * dy)
             best_s, best_e, best_h, best_d = la + rc * p, d * (rc - r), d * p, dist
     # exit straight from the corner's end, unbounded forwards
-    he = d * th
-    ex = cx + rc * math.sin(th)
-    ey = cy - d * rc * math.cos(th)
-    along = (x - ex) * math.cos(he) + (y - ey) * math.sin(he)
-    lat = -(x - ex) * math.sin(he) + (y - ey) * math.cos(he)
-    dist = abs(lat) if along >= 0.0 else math.hypot(x - ex, y - ey)
+    along = (x - ex) * che + (y - ey) * she
+    lat = -(x - ex) * she + (y - ey) * che
+    dist = abs(lat) if along >= 0.0 else _norm(x - ex, y - ey)
     if dist < best_d:
         best_s, best_e, best_h, best_d = la + rc * th + along, lat, he, dist
     return best_s, best_e, best_h, best_d
+
+
+@njit(cache=True)
+def project(c, x, y):
+    """:func:`project_with` for course row ``c``."""
+    return project_with(course_constants(c), x, y)
 
 
 @njit(cache=True)
@@ -104,25 +122,28 @@ def track_vehicles(courses, x, y, yaw, preview, s_out, e_out, herr_out, kappa_ou
 @njit(cache=True)
 def project_points(c, xs, ys, s_out, e_out):
     """Progress and lateral offset of many points (flattened arrays) on one course."""
-    for k in range(xs.shape[0]):
-        s, e, _, _ = project(c, xs[k], ys[k])
-        s_out[k] = s
-        e_out[k] = e
+    k = course_constants(c)
+    for i in range(xs.shape[0]):
+        s, e, _, _ = project_with(k, xs[i], ys[i])
+        s_out[i] = s
+        e_out[i] = e
 
 
 def centreline(c: np.ndarray, step: float = 0.5) -> np.ndarray:
     """Points (M, 2) [m] along the centreline from start to end, about ``step`` apart."""
     la, rc, th, d = c[APPROACH], c[RADIUS], c[ANGLE], c[DIRECTION]
-    s = np.linspace(0.0, float(course_length(c)), max(2, int(course_length(c) / step) + 1))
-    pts = np.empty((s.size, 2))
+    length = float(course_length(c))
+    s = np.linspace(0.0, length, max(2, int(length / step) + 1))
+    x = np.empty_like(s)
+    y = np.empty_like(s)
     a = s <= la
-    pts[a] = np.c_[s[a], np.zeros(a.sum())]
+    x[a], y[a] = s[a], 0.0
     b = (s > la) & (s <= la + rc * th)
     p = (s[b] - la) / rc
-    pts[b] = np.c_[la + rc * np.sin(p), d * rc - d * rc * np.cos(p)]
+    x[b], y[b] = la + rc * np.sin(p), d * rc * (1.0 - np.cos(p))
     e = s > la + rc * th
     he = d * th
-    ex, ey = la + rc * math.sin(th), d * rc - d * rc * math.cos(th)
     along = s[e] - (la + rc * th)
-    pts[e] = np.c_[ex + along * math.cos(he), ey + along * math.sin(he)]
-    return pts
+    x[e] = la + rc * math.sin(th) + along * math.cos(he)
+    y[e] = d * rc * (1.0 - math.cos(th)) + along * math.sin(he)
+    return np.stack([x, y], axis=1)

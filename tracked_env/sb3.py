@@ -43,15 +43,8 @@ class CornerSB3VecEnv(VecEnv):
         self._actions: np.ndarray | None = None
 
     def reset(self):
-        n = self.num_envs
-        if any(s is not None for s in self._seeds):
-            self.venv._seed(self._seeds)
-        if any(self._options):
-            if any(o != self._options[0] for o in self._options):
-                raise ValueError("per-env reset options must be equal across envs here")
-        options = self._options[0] or None
-        obs, info = self.venv.reset(options=options)
-        self.reset_infos = info_rows(info, range(n))
+        obs, info = self.venv.reset_each(self._seeds, [o or None for o in self._options])
+        self.reset_infos = info_rows(info, range(self.num_envs))
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -82,9 +75,16 @@ class CornerSB3VecEnv(VecEnv):
         frames = self.venv.render()
         return list(frames) if frames is not None else [None] * self.num_envs
 
-    # The batch is one object: attributes and methods are those of the vector env.
+    # The batch is one object; what SB3 asks of "each env" is answered per index.
+    def _attr_of(self, attr_name: str, i: int) -> Any:
+        if attr_name in ("observation_space", "action_space"):
+            return getattr(self.venv, f"single_{attr_name}")
+        if attr_name == "episode":
+            return self.venv.task.episode(i)
+        return getattr(self.venv, attr_name)
+
     def get_attr(self, attr_name: str, indices=None) -> list[Any]:
-        return [getattr(self.venv, attr_name) for _ in self._get_indices(indices)]
+        return [self._attr_of(attr_name, i) for i in self._get_indices(indices)]
 
     def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
         setattr(self.venv, attr_name, value)
@@ -92,10 +92,13 @@ class CornerSB3VecEnv(VecEnv):
     def env_method(
         self, method_name: str, *method_args, indices=None, **method_kwargs
     ) -> list[Any]:
-        return [
-            getattr(self.venv, method_name)(*method_args, **method_kwargs)
-            for _ in self._get_indices(indices)
-        ]
+        """``render`` gives each env's own frame; other methods are the batch's, called once."""
+        idx = list(self._get_indices(indices))
+        if method_name == "render":
+            frames = self.venv.render()
+            return [None if frames is None else frames[i] for i in idx]
+        result = getattr(self.venv, method_name)(*method_args, **method_kwargs)
+        return [result for _ in idx]
 
     def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices=None) -> list[bool]:
         return [False for _ in self._get_indices(indices)]

@@ -123,9 +123,8 @@ class CornerTask:
             fmap, desc = fr, {"scenario": "custom"}
         self.batch.set_map(i, fmap)
         self.friction_info[i] = desc
-        speed = opts.initial_speed
-        if speed is None:
-            speed = float(rng.uniform(*self.cfg.initial_speed))
+        speed = float(rng.uniform(*self.cfg.initial_speed))
+        speed = speed if opts.initial_speed is None else opts.initial_speed
         self.batch.reset(i, settled_state(speed, params=self.cfg.vehicle))
         if self.cfg.action_mode == "gear":
             gear = opts.gear

@@ -80,8 +80,9 @@ def course_friction(
 
 def _course_map(course: np.ndarray, field, cell: float) -> FrictionMap:
     """Sample ``field(s, e)`` over a grid covering the course and its margins."""
-    pts = centreline(course, step=cell)
-    pad = 0.5 * course[WIDTH] + MAP_MARGIN
+    step = 2.0  # [m] centreline sampling for the extent; the pad covers the sag between
+    pts = centreline(course, step=step)
+    pad = 0.5 * course[WIDTH] + MAP_MARGIN + step
     xa, ya = pts.min(axis=0) - pad
     xb, yb = pts.max(axis=0) + pad
 

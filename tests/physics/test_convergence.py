@@ -1,10 +1,10 @@
 """Numerical convergence of the validation manoeuvres, and a tight-tolerance reference.
 
 The paper's numbers come from a continuous model; ours from a discretised one with
-three numerical choices the paper does not make: the substep h (0.01 s), links per
-station n_s (4) and the friction regularisation eps (0.02 m/s) (parameters.py). Each
-is acceptable if halving it (doubling n_s) moves the validation numbers of
-[P] Figs 7-9 by less than 0.5%, well inside the paper comparisons' tolerances
+three numerical choices the paper does not make: the substep h, links per station
+n_s and the friction regularisation eps (defaults in parameters.py). Each is
+acceptable if halving it (doubling n_s) moves the validation numbers of [P] Figs 6-9
+by less than 0.5%, well inside the paper comparisons' tolerances
 (test_paper.py), and if the default step agrees with a stiff integrator run at
 tolerances far below that (scipy Radau, rtol 1e-8).
 """
@@ -24,16 +24,20 @@ from tracked_env.physics import (
     settled_state,
 )
 from tracked_env.physics import layout as L
+from tracked_env.physics.manoeuvres import SteerStep, steer_step
 from tracked_env.physics.simulator import derivative
 
 from .cases import NUMBERS, PAPER_MUS, PAPER_SPEED, STEER_ON, run_paper_cases, validation_numbers
 from .numpy_twin import rotation
 
 REL = 0.005
+DEFAULT = VehicleParams()
 VARIANTS = {
-    "half-substep": VehicleParams(solver=SolverParams(substep=0.005)),
-    "8-links": VehicleParams(track=TrackParams(links_per_station=8)),
-    "half-eps": VehicleParams(track=TrackParams(friction_eps=0.01)),
+    "half-substep": VehicleParams(solver=SolverParams(substep=DEFAULT.solver.substep / 2)),
+    "8-links": VehicleParams(
+        track=TrackParams(links_per_station=2 * DEFAULT.track.links_per_station)
+    ),
+    "half-eps": VehicleParams(track=TrackParams(friction_eps=DEFAULT.track.friction_eps / 2)),
 }
 
 
@@ -60,6 +64,21 @@ def test_histories_converge(paper_runs, variant_runs, variant, mu):
     for name in ("side_slip", "roll"):
         a, b = getattr(base, name)[0], getattr(refined, name)[0]
         assert np.abs(b - a).max() <= REL * np.abs(a).max(), name
+
+
+def fig6_slope(params: VehicleParams) -> float:
+    """[P] Fig 6 initial slope dR/d(latac) [m/g]: least-squares line through steady
+    third-gear turns at 0.5..3.0 m/s, mu 0.84 (as test_paper.py fits it). The slowest
+    turns slide at only a few cm/s near the turning poles, so this is the number most
+    sensitive to eps."""
+    speeds = np.arange(0.5, 3.0 + 1e-9, 0.25)
+    res = steer_step([SteerStep(float(v), gear=3, mu=0.84) for v in speeds], params=params)
+    return float(np.polyfit(res.steady("lat_accel") / 9.81, res.steady_radius(), 1)[0])
+
+
+@pytest.mark.parametrize("variant", ["half-substep", "half-eps"])
+def test_fig6_slope_converges(variant):
+    assert fig6_slope(VARIANTS[variant]) == pytest.approx(fig6_slope(DEFAULT), rel=REL)
 
 
 def radau_reference(mu: float, duration: float, sample_times: np.ndarray):

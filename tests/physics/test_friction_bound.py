@@ -14,7 +14,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tracked_env.physics import FrictionMap, VehicleBatch, VehicleParams, settled_state
+from tracked_env.physics import (
+    FrictionMap,
+    TrackParams,
+    VehicleBatch,
+    VehicleParams,
+    settled_state,
+)
 from tracked_env.physics import layout as L
 from tracked_env.physics.simulator import derivative
 
@@ -69,7 +75,7 @@ def test_horizontal_acceleration_within_friction_bound(violent_runs):
 
 @pytest.mark.parametrize("mu", MUS)
 def test_friction_bound_is_reached(violent_runs, mu):
-    """The manoeuvres slide the tracks at metres per second against eps = 0.02 m/s, so
+    """The manoeuvres slide the tracks at metres per second against eps (0.0025 m/s), so
     friction saturates: the bound must be approached (>= 95%), else the test above
     would be checking a vehicle whose friction is too weak, not a bound."""
     pairs, accel, bound = violent_runs
@@ -163,8 +169,11 @@ def test_split_friction_is_felt_per_track():
     history = list(drive(fm, 3.0, 2.0, start=settled_state(0.0)))
     for _, out in history:
         assert (out[L.MU_L], out[L.MU_R]) == pytest.approx((0.8, 0.3), abs=1e-12)
+    # the yaw it picks up is towards the slippery side (the lateral friction then
+    # brakes the yaw rate, which may swing back a little as the slip dies away)
     final = history[-1][0]
-    assert final[L.PSI] < -1e-4 and final[L.R] < 0
+    assert final[L.PSI] < -1e-4
+    assert min(state[L.R] for state, _ in history) < -1e-3
 
 
 def test_step_map_is_crossed_link_by_link():
@@ -215,7 +224,8 @@ def test_refresh_reports_friction_and_force_of_the_state():
     level on mu 0.37 (used by no other test, so stale memory cannot match it), but
     sliding sideways at v = 1 m/s (belts matching u = 0): every link slides at
     |s| = 1 m/s, so the lateral force is -mu m g / sqrt(1 + eps^2) (eq. (4),
-    regularised), LAT_ACCEL = -0.37 g / sqrt(1.0004), and MU_L = MU_R = 0.37."""
+    regularised), LAT_ACCEL = -0.37 g / sqrt(1 + eps^2), and MU_L = MU_R = 0.37."""
+    eps = TrackParams().friction_eps
     batch = VehicleBatch(1, friction=FrictionMap.uniform(0.37))
     state = settled_state(0.0)
     state[L.V] = 1.0
@@ -223,5 +233,5 @@ def test_refresh_reports_friction_and_force_of_the_state():
     batch.refresh(0)
     out = batch.outputs[0]
     assert (out[L.MU_L], out[L.MU_R]) == pytest.approx((0.37, 0.37), abs=1e-12)
-    assert out[L.LAT_ACCEL] == pytest.approx(-0.37 * 9.81 / np.sqrt(1 + 0.02**2), rel=1e-9)
+    assert out[L.LAT_ACCEL] == pytest.approx(-0.37 * 9.81 / np.sqrt(1 + eps**2), rel=1e-9)
     np.testing.assert_array_equal(batch.states[0], state)  # refresh does not advance

@@ -91,9 +91,15 @@ class CornerVectorEnv(VectorEnv):
 
     def reset(self, *, seed=None, options: dict | None = None):
         """Reset every env; ``seed`` int s seeds env i with s + i (as SyncVectorEnv)."""
+        return self.reset_each(seed, [options] * self.num_envs)
+
+    def reset_each(self, seed, options: list[dict | None]):
+        """Reset every env, env i with its own ``options[i]`` (the SB3 adapter's route)."""
+        if len(options) != self.num_envs:
+            raise ValueError(f"options list must have {self.num_envs} entries, got {len(options)}")
         self._seed(seed)
-        opts = parse_options(options, self.cfg)
-        for i in range(self.num_envs):
+        parsed = [parse_options(o, self.cfg) for o in options]  # check all before resetting
+        for i, opts in enumerate(parsed):
             self._reset_one(i, opts)
         info = self.task.info()
         return self.task.observe(), _with_masks(info, np.ones(self.num_envs, dtype=bool))
@@ -110,7 +116,8 @@ class CornerVectorEnv(VectorEnv):
         if self.max_episode_steps is None:
             truncated = np.zeros(self.num_envs, dtype=bool)
         else:
-            truncated = (self.elapsed >= self.max_episode_steps) & ~terminated
+            # as gymnasium's TimeLimit: truncated at the limit even if it also terminated
+            truncated = self.elapsed >= self.max_episode_steps
         info = self.task.info()
         all_envs = np.ones(self.num_envs, dtype=bool)
         done = terminated | truncated

@@ -46,6 +46,8 @@ class ManoeuvreResult:
     peak_side_slip: np.ndarray
     peak_roll: np.ndarray
     status: np.ndarray
+    final_state: np.ndarray  # (n_cases, NX) state at the end, e.g. to linearise about
+    command: np.ndarray  # (n_cases, 2) belt commands after the steer step [m/s]
 
     def steady(self, name: str, window: float = 2.0) -> np.ndarray:
         """Mean of history ``name`` over the final ``window`` seconds, per case."""
@@ -103,7 +105,7 @@ def steer_step(
         hist["peak_side_slip"][:, k] = out[:, L.PEAK_SIDE_SLIP]
         hist["peak_roll"][:, k] = out[:, L.PEAK_ROLL]
         hist["status"][:, k] = out[:, L.STATUS]
-    return ManoeuvreResult(t=t, **hist)
+    return ManoeuvreResult(t=t, final_state=batch.states.copy(), command=turning, **hist)
 
 
 class Mode(NamedTuple):
@@ -156,16 +158,3 @@ def linear_modes(
             )
         )
     return sorted(modes, key=lambda m: -m.frequency)
-
-
-def settle_turn(case: SteerStep, duration: float = 30.0, params: VehicleParams = VehicleParams()):
-    """State and command of the steady turn that ``case`` settles into after ``duration`` s."""
-    res_batch = VehicleBatch(1, params, FrictionMap.uniform(case.mu))
-    gear = gear_table(case.third_gear_ratio)[case.gear - 1]
-    cmd = np.array([differential_speeds(case.speed, gear.steer_ratio, case.steer)])
-    start = settled_state(case.speed, params=params)
-    start[L.BELTS] = cmd[0]
-    res_batch.reset(0, start)
-    for _ in range(int(round(duration / res_batch.control_dt))):
-        res_batch.step(cmd)
-    return res_batch.states[0].copy(), cmd[0]

@@ -53,10 +53,13 @@ class TrackParams(NamedTuple):
     # 4 links per 0.52 m station changes the validation numbers by < 0.5% against 8
     # (tests/physics/test_convergence.py).
     links_per_station: int = 4
-    # eps [m/s]: Coulomb friction regularised as mu*F*s/sqrt(|s|^2 + eps^2). Assumed:
-    # small against the 0.1-1 m/s sliding speeds of a turn; halving it changes the
-    # validation numbers by < 0.5% (tests/physics/test_convergence.py).
-    friction_eps: float = 0.02
+    # eps [m/s]: Coulomb friction regularised as mu*F*s/sqrt(|s|^2 + eps^2). Assumed,
+    # chosen by measurement: slow turns (Fig 6, 0.5-3 m/s) slide at only a few cm/s
+    # near the turning poles, so 0.02 m/s moved the Fig 6 slope by 10%; at 0.0025 m/s
+    # halving eps changes every validation number by < 0.5%
+    # (tests/physics/test_convergence.py). The stiffness this brings, mu N/eps, is
+    # taken implicitly by the integrator, so it costs no speed.
+    friction_eps: float = 0.0025
     # tau [s]: first-order lag from commanded belt speed to sprocket output, [P] Sec. 2.
     transmission_lag: float = 1.0
     # R_s [m]: sprocket pitch radius. Assumed (not in the paper); only converts the

@@ -1,0 +1,146 @@
+"""Rendering (issue 3 item 10): headless ``rgb_array`` frames, ``human`` through
+Gymnasium's standard route (HumanRendering over rgb_array). conftest.py sets
+``SDL_VIDEODRIVER=dummy`` before pygame can be imported: no window opens."""
+
+from __future__ import annotations
+
+import os
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.wrappers import HumanRendering
+
+from .conftest import ENV_IDS, GEAR_ID, TRACKS_ID
+
+
+def forward(env_id):
+    return np.array([0.5, 0.5], np.float32) if env_id == TRACKS_ID else np.array([4, 1, 4])
+
+
+def assert_frame(frame):
+    assert isinstance(frame, np.ndarray)
+    assert frame.dtype == np.uint8
+    assert frame.ndim == 3 and frame.shape[2] == 3
+    assert frame.shape[0] >= 64 and frame.shape[1] >= 64
+    assert frame.std() > 0  # not a blank canvas
+
+
+@pytest.mark.parametrize("course", ["corner", "open"])
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_rgb_array_frame(env_id, course):
+    env = gym.make(env_id, render_mode="rgb_array", course=course)
+    assert env.render_mode == "rgb_array"
+    assert "rgb_array" in env.metadata["render_modes"]
+    env.reset(seed=0, options={"initial_speed": 5.0})
+    first = env.render()
+    assert_frame(first)
+    for _ in range(10):
+        env.step(forward(env_id))
+    later = env.render()
+    assert_frame(later)
+    assert later.shape == first.shape
+    assert not np.array_equal(first, later)  # the vehicle moved, the path grew
+    env.close()
+
+
+def test_frame_shows_the_friction():
+    """Slippery ground is drawn differently from dry (blue towards light grey)."""
+    frames = {}
+    for mu in (0.1, 0.9):
+        env = gym.make(TRACKS_ID, render_mode="rgb_array", course="open", friction=mu)
+        env.reset(seed=0, options={"initial_speed": 2.0})
+        frames[mu] = env.render().astype(float)
+        env.close()
+    wet, dry = frames[0.1], frames[0.9]
+    # bluer on wet ground: blue exceeds red by more
+    assert (wet[..., 2] - wet[..., 0]).mean() > (dry[..., 2] - dry[..., 0]).mean() + 20
+
+
+def colour_shares(frame: np.ndarray) -> np.ndarray:
+    """Fractions of the frame's pixels in each distinct colour, largest first."""
+    _, counts = np.unique(frame.reshape(-1, 3), axis=0, return_counts=True)
+    return np.sort(counts)[::-1] / counts.sum()
+
+
+def test_frame_shows_the_road():
+    """Uniform friction: on the open course the ground is one surface; on the corner
+    course the road (7 m wide, in a 60 m view) and the ground beside it differ."""
+    env = gym.make(TRACKS_ID, render_mode="rgb_array", friction=0.8)
+    env.reset(seed=0, options={"corner_radius": 8.0, "initial_speed": 2.0})
+    road = colour_shares(env.render())
+    env_open = gym.make(TRACKS_ID, render_mode="rgb_array", course="open", friction=0.8)
+    env_open.reset(seed=0, options={"initial_speed": 2.0})
+    ground = colour_shares(env_open.render())
+    assert ground[0] > 0.8
+    assert road[0] < 0.9 and road[1] > 0.05
+
+
+def test_render_without_render_mode_returns_none():
+    env = gym.make(TRACKS_ID)
+    env.reset(seed=0)
+    with pytest.warns(UserWarning):
+        assert env.unwrapped.render() is None
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_vector_env_render_returns_a_tuple_of_frames(env_id):
+    venv = gym.make_vec(
+        env_id, num_envs=3, vectorization_mode="vector_entry_point", render_mode="rgb_array"
+    )
+    venv.reset(seed=0)
+    frames = venv.render()
+    assert isinstance(frames, tuple) and len(frames) == 3
+    for f in frames:
+        assert_frame(f)
+    assert not np.array_equal(frames[0], frames[1])  # different episodes
+    a = np.stack([forward(env_id)] * 3)
+    for _ in range(5):
+        venv.step(a)
+    later = venv.render()
+    assert len(later) == 3 and not np.array_equal(later[0], frames[0])
+    venv.close()
+
+
+def test_vector_env_frame_equals_single_env_frame():
+    venv = gym.make_vec(
+        TRACKS_ID, num_envs=2, vectorization_mode="vector_entry_point", render_mode="rgb_array"
+    )
+    env = gym.make(TRACKS_ID, render_mode="rgb_array")
+    venv.reset(seed=4)
+    env.reset(seed=4)
+    for _ in range(5):
+        venv.step(np.stack([forward(TRACKS_ID)] * 2))
+        env.step(forward(TRACKS_ID))
+    np.testing.assert_array_equal(venv.render()[0], env.render())
+
+
+@pytest.mark.filterwarnings("ignore:.*HumanRendering")
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_human_render_mode_uses_gymnasiums_human_rendering(env_id):
+    assert os.environ.get("SDL_VIDEODRIVER") == "dummy"
+    env = gym.make(env_id, render_mode="human")
+    wrappers = []
+    e = env
+    while isinstance(e, gym.Wrapper):
+        wrappers.append(type(e))
+        e = e.env
+    assert HumanRendering in wrappers
+    assert env.render_mode == "human"
+    assert env.unwrapped.render_mode == "rgb_array"
+    pytest.importorskip("pygame")
+    env.reset(seed=0)  # draws into the dummy display
+    env.step(forward(env_id))
+    env.close()
+
+
+def test_gear_frame_differs_from_tracks_frame():
+    """The gear env writes its gear, steer and throttle on the frame."""
+    a = gym.make(TRACKS_ID, render_mode="rgb_array", course="open", friction=0.8)
+    b = gym.make(GEAR_ID, render_mode="rgb_array", course="open", friction=0.8)
+    a.reset(seed=0, options={"initial_speed": 3.0})
+    b.reset(seed=0, options={"initial_speed": 3.0, "gear": 3})
+    fa, fb = a.render(), b.render()
+    assert fa.shape == fb.shape
+    top = slice(0, 90)
+    assert not np.array_equal(fa[top], fb[top])

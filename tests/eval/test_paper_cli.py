@@ -1,0 +1,86 @@
+"""``python -m eval.paper``: the JSON schema and the figure files, on short manoeuvres.
+
+The full-length run (40 s turns, 35 speeds) is the CLI default; here the turns are
+cut to 12 s and Fig 6 to four low speeds, which settle in that time, so the test stays
+fast. Numbers are not checked against the paper (tests/physics does that).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from eval import paper
+
+FIGURES = ("fig6.png", "fig7.png", "fig8.png", "fig9.png", "fig10.png")
+FIG7_9_KEYS = ("radius_m", "side_slip_deg", "side_slip_peak_deg", "roll_deg", "roll_peak_deg")
+
+
+def _is_number(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper")
+    result = paper.reproduce(out, duration=12.0, fig6_speeds=(0.5, 1.0, 1.5, 2.0), progress=False)
+    return out, result
+
+
+def test_writes_every_figure_non_empty(run):
+    out, _ = run
+    for name in FIGURES:
+        path = out / name
+        assert path.is_file(), name
+        with open(path, "rb") as fh:
+            assert fh.read(8) == b"\x89PNG\r\n\x1a\n", f"{name} is not a PNG"
+        assert path.stat().st_size > 10_000, f"{name} looks empty"
+
+
+def test_json_is_strict_and_matches_what_is_returned(run):
+    out, result = run
+
+    def no_nan(token):
+        raise AssertionError(f"paper.json holds {token}, which is not JSON")
+
+    data = json.loads((out / "paper.json").read_text(), parse_constant=no_nan)
+    assert data == json.loads(json.dumps(result))
+
+
+def test_json_schema(run):
+    out, _ = run
+    data = json.loads((out / "paper.json").read_text())
+    assert {"fig6", "fig7_9", "fig10"} <= set(data)
+
+    fig6 = data["fig6"]
+    assert fig6["points"], "no settled Fig 6 turn"
+    for point in fig6["points"]:
+        assert len(point) == 2 and all(_is_number(v) for v in point)
+    assert _is_number(fig6["slope_m_per_g"])
+
+    assert set(data["fig7_9"]) == {"0.84", "0.17"}
+    for case in data["fig7_9"].values():
+        for key in FIG7_9_KEYS:
+            assert _is_number(case[key]), key
+
+    assert set(data["fig10"]) == {"50", "60"}
+    for case in data["fig10"].values():
+        assert _is_number(case["damping_ratio"])
+        assert isinstance(case["time_response"]["oscillatory"], bool)
+
+
+def test_signs_follow_iso_8855(run):
+    """A left turn: negative side slip, positive roll (the paper's roll is minus ours)."""
+    _, result = run
+    for case in result["fig7_9"].values():
+        assert case["side_slip_deg"] < 0 and case["side_slip_peak_deg"] < 0
+        assert case["roll_deg"] > 0 and case["roll_peak_deg"] > 0
+
+
+def test_command_line_prints_the_table(tmp_path, capsys):
+    assert paper.main(["--out", str(tmp_path), "--duration", "6", "--no-progress"]) == 0
+    printed = capsys.readouterr().out
+    assert "initial slope" in printed and "Paper" in printed
+    assert (tmp_path / "paper.json").is_file()
