@@ -131,18 +131,30 @@ def geometry(hull, susp, track):
 
 
 @njit(cache=True)
-def sample_link_friction(y, grid, meta, susp, xs_link, depth, mu):
-    """Fill ``mu`` (2, n_links) with the friction under every link of state ``y``;
-    ``xs_link`` (n_links,): link positions [m] along the body x-axis."""
+def rotation(y):
+    """Body -> world rotation matrix R = Rz(psi) Ry(theta) Rx(phi) of state ``y``, row
+    by row: (r00, r01, r02, r10, r11, r12, r20, r21, r22)."""
     sph, cph = math.sin(y[PHI]), math.cos(y[PHI])
     sth, cth = math.sin(y[THETA]), math.cos(y[THETA])
     sps, cps = math.sin(y[PSI]), math.cos(y[PSI])
-    r00 = cps * cth
-    r01 = cps * sth * sph - sps * cph
-    r02 = cps * sth * cph + sps * sph
-    r10 = sps * cth
-    r11 = sps * sth * sph + cps * cph
-    r12 = sps * sth * cph - cps * sph
+    return (
+        cps * cth,
+        cps * sth * sph - sps * cph,
+        cps * sth * cph + sps * sph,
+        sps * cth,
+        sps * sth * sph + cps * cph,
+        sps * sth * cph - cps * sph,
+        -sth,
+        cth * sph,
+        cth * cph,
+    )
+
+
+@njit(cache=True)
+def sample_link_friction(y, grid, meta, susp, xs_link, depth, mu):
+    """Fill ``mu`` (2, n_links) with the friction under every link of state ``y``;
+    ``xs_link`` (n_links,): link positions [m] along the body x-axis."""
+    r00, r01, r02, r10, r11, r12, _, _, _ = rotation(y)
     for side in range(2):
         ys = 0.5 * susp.track_width if side == 0 else -0.5 * susp.track_width
         wx0 = y[X] + r01 * ys - r02 * depth
@@ -169,16 +181,7 @@ def rhs(
     sph, cph = math.sin(y[PHI]), math.cos(y[PHI])
     sth, cth = math.sin(y[THETA]), math.cos(y[THETA])
     sps, cps = math.sin(y[PSI]), math.cos(y[PSI])
-    # body -> world rotation R = Rz(psi) Ry(theta) Rx(phi)
-    r00 = cps * cth
-    r01 = cps * sth * sph - sps * cph
-    r02 = cps * sth * cph + sps * sph
-    r10 = sps * cth
-    r11 = sps * sth * sph + cps * cph
-    r12 = sps * sth * cph - cps * sph
-    r20 = -sth
-    r21 = cth * sph
-    r22 = cth * cph
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(y)
     u, v, w = y[U], y[V], y[W]
     p, q, r = y[P], y[Q], y[R]
     vw0 = r00 * u + r01 * v + r02 * w  # CoM velocity, world
