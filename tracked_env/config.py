@@ -11,7 +11,7 @@ in degrees is rejected with a hint).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -330,8 +330,3 @@ def parse_options(options: dict | None, cfg: EnvConfig) -> EpisodeOptions:
                 d = None
             out[k] = d
     return EpisodeOptions(**out)
-
-
-def config_fields(cls: type) -> list[str]:
-    """Field names of a config dataclass (for docs and tests)."""
-    return [f.name for f in fields(cls)]

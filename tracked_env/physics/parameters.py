@@ -153,13 +153,6 @@ def unloaded_station_depth(hull: HullParams, susp: SuspensionParams) -> float:
     return hull.cg_height + static_sinkage(hull, susp)
 
 
-def kinematic_turn_radius(steer_ratio: float, track_width: float = 1.7) -> float:
-    """Radius [m] of the hull centre's path with no track slip: (B/2)(n+1)/(n-1)."""
-    if steer_ratio <= 1.0:
-        return math.inf
-    return 0.5 * track_width * (steer_ratio + 1.0) / (steer_ratio - 1.0)
-
-
 def differential_speeds(mean_speed, steer_ratio, steer):
     """Belt speeds (left, right) [m/s] from a controlled-differential steer.
 
