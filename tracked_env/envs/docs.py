@@ -62,7 +62,8 @@ Per step: `reward_progress` (0.1 per metre along the centreline),
   straight in control.
 - Truncation: the time limit (`max_episode_steps`, 600 steps = 60 s).
 
-Spin-out: |side slip| > `spin_out_side_slip` (0.5236 rad = 30 deg) above 1 m/s.
+Spin-out: |side slip| > `spin_out_side_slip` (0.5236 rad = 30 deg) above 1 m/s
+(side slip is the velocity's angle from the heading: reversing counts).
 Rollover: every station of one side unloaded, or |roll| > `rollover_roll` (40 deg).
 Road departure: the centre of mass beyond the road edge. Numerical: the integrator
 diverged; the state is kept at its last good value, never NaN.
