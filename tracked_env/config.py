@@ -57,6 +57,11 @@ class EventConfig:
     spin_out_side_slip: float = math.radians(30.0)  # [rad] |side slip| beyond this ...
     spin_out_min_speed: float = 1.0  # [m/s] ... at more than this speed is a spin-out
     rollover_roll: float = math.radians(40.0)  # [rad] |roll| beyond this is a rollover
+    # [rad] |pitch| beyond this is a rollover over the vehicle's end. The model, like
+    # the paper's, has no suspension bump stops, so violent braking or reversing on
+    # mu >~ 0.6 can tip it over its front stations (a real CVR(T)'s limited wheel
+    # travel would stop that); 30 deg ends the episode long before the Euler chart.
+    rollover_pitch: float = math.radians(30.0)
     terminate_on_loss_of_control: bool = True
 
 
@@ -185,6 +190,7 @@ KWARGS = (
     "spin_out_side_slip",
     "spin_out_min_speed",
     "rollover_roll",
+    "rollover_pitch",
     "terminate_on_loss_of_control",
     "reward_progress",
     "reward_lateral",
@@ -247,7 +253,7 @@ def make_config(action_mode: str = "tracks", **kwargs: Any) -> EnvConfig:
                 events = replace(events, terminate_on_loss_of_control=bool(v))
         elif k == "spin_out_side_slip":
             events = replace(events, **{k: _number(k, _angle(k, v, math.pi), 1e-3, math.pi)})
-        elif k == "rollover_roll":
+        elif k in ("rollover_roll", "rollover_pitch"):
             events = replace(events, **{k: _number(k, _angle(k, v, math.pi), 1e-3, math.pi)})
         elif k == "spin_out_min_speed":
             events = replace(events, **{k: _number(k, v, 0.0, 100.0)})

@@ -241,7 +241,9 @@ class CornerTask:
         speed = np.hypot(s[:, L.U], s[:, L.V])
         flags = {
             "numerical": out[:, L.STATUS] != L.STATUS_OK,
-            "rollover": (out[:, L.MIN_SIDE_LOAD] <= 0.0) | (out[:, L.PEAK_ROLL] > ev.rollover_roll),
+            "rollover": (out[:, L.MIN_SIDE_LOAD] <= 0.0)
+            | (out[:, L.PEAK_ROLL] > ev.rollover_roll)
+            | (out[:, L.PEAK_PITCH] > ev.rollover_pitch),
             "spin_out": (out[:, L.PEAK_SIDE_SLIP] > ev.spin_out_side_slip)
             & (speed > ev.spin_out_min_speed),
             "road_departure": np.zeros(self.n, dtype=bool)

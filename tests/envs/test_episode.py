@@ -325,3 +325,20 @@ def test_friction_step_on_the_open_course():
     assert last["x"] > ep["at_m"] + 5.0
     np.testing.assert_allclose(last["friction_under_tracks"], ep["after_mu"])
     assert {ep["before_mu"], ep["after_mu"]} == {0.2, 0.8}
+
+
+def test_pitch_over_under_violent_braking_is_a_rollover_not_numerical():
+    """Full reverse from 8 m/s on mu 0.9: braking at ~mu g with the ground force 0.9 m
+    below the CoM pitches the hull over its front stations (no bump stops in the
+    model). The peak pitch over the step passes rollover_pitch and the episode ends
+    as "rollover" long before the Euler-angle chart's limit (a numerical failure)."""
+    env = gym.make(TRACKS_ID, course="open", friction=0.9)
+    env.reset(seed=0, options={"initial_speed": 8.0})
+    limit = env.unwrapped.cfg.events.rollover_pitch
+    for _ in range(100):
+        _, _, terminated, _, info = env.step(np.array([-1.0, -1.0], dtype=np.float32))
+        if terminated:
+            break
+    assert info["loss_of_control"] == "rollover"
+    assert abs(info["pitch"]) > limit - 0.1  # ended at the pitch limit, not a side lifting
+    assert abs(info["roll"]) < env.unwrapped.cfg.events.rollover_roll

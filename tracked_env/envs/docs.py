@@ -64,7 +64,9 @@ Per step: `reward_progress` (0.1 per metre along the centreline),
 
 Spin-out: |side slip| > `spin_out_side_slip` (0.5236 rad = 30 deg) above 1 m/s
 (side slip is the velocity's angle from the heading: reversing counts).
-Rollover: every station of one side unloaded, or |roll| > `rollover_roll` (40 deg).
+Rollover: every station of one side unloaded, |roll| > `rollover_roll` (40 deg), or
+|pitch| > `rollover_pitch` (30 deg: tipping over the vehicle's end; the model has no
+suspension bump stops, so a violent brake on high friction can do it).
 Road departure: the centre of mass beyond the road edge. Numerical: the integrator
 diverged; the state is kept at its last good value, never NaN.
 

@@ -44,6 +44,7 @@ from .layout import (
     MU_L,
     N_STATIONS,
     NX,
+    PEAK_PITCH,
     PEAK_ROLL,
     PEAK_SIDE_SLIP,
     PHI,
@@ -514,6 +515,7 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
     status = check_state(y, solver)
     peak_beta = 0.0
     peak_roll = 0.0
+    peak_pitch = 0.0
     min_load = np.inf
     if status == STATUS_OK:
         for _ in range(n_sub):
@@ -536,6 +538,7 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
             )
             peak_beta = max(peak_beta, abs(aux[AUX_BETA]))
             peak_roll = max(peak_roll, abs(y[PHI]))
+            peak_pitch = max(peak_pitch, abs(y[THETA]))
             min_load = min(min_load, side_loads_min(aux))
             assemble_matrix(jsum, y[Z], susp, hull, gh, amat)
             cholesky_inplace(amat)
@@ -574,6 +577,7 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
     write_outputs(y, aux, hull, out)
     out[PEAK_SIDE_SLIP] = max(peak_beta, abs(aux[AUX_BETA]))
     out[PEAK_ROLL] = max(peak_roll, abs(y[PHI]))
+    out[PEAK_PITCH] = max(peak_pitch, abs(y[THETA]))
     out[MIN_SIDE_LOAD] = min(min_load, side_loads_min(aux))
     out[STATUS] = status
     return status
