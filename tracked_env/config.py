@@ -132,7 +132,8 @@ def _angle(name: str, value: Any, hi: float) -> Any:
 
 
 def _direction(name: str, value: Any) -> int:
-    if isinstance(value, (bool, np.bool_)) or value not in DIRECTIONS:
+    hashable = isinstance(value, (str, int, np.integer))
+    if isinstance(value, (bool, np.bool_)) or not hashable or value not in DIRECTIONS:
         raise ValueError(f"{name} must be 'left', 'right', 'random', +1 or -1, got {value!r}")
     return DIRECTIONS[value]
 
@@ -166,6 +167,21 @@ def check_friction(cfg: FrictionConfig) -> FrictionConfig:
     _range("low_friction", cfg.low_mu, 0.0, MU_MAX)
     _number("friction cell", cfg.cell, 0.05, 10.0)
     return cfg
+
+
+#: [m] a corner's centreline radius must exceed the road's half width by this (half the
+#: track ground length), so the inside road edge is a real arc the hull can cross.
+CORNER_RADIUS_MARGIN = 1.3
+
+
+def check_corner_radius(radius: float, course: CourseConfig) -> float:
+    least = 0.5 * course.road_width + CORNER_RADIUS_MARGIN
+    if course.kind == "corner" and radius < least:
+        raise ValueError(
+            f"corner_radius {radius!r} m is too tight for a {course.road_width} m road: "
+            f"it must be at least half the width + {CORNER_RADIUS_MARGIN} m = {least} m"
+        )
+    return radius
 
 
 # ---------------------------------------------------------------- constructor kwargs
@@ -260,6 +276,8 @@ def make_config(action_mode: str = "tracks", **kwargs: Any) -> EnvConfig:
         elif k.startswith("reward_"):
             reward = replace(reward, **{k[len("reward_") :]: _number(k, v, 0.0, 1e6)})
         elif k == "preview_distances":
+            if not isinstance(v, (list, tuple, np.ndarray)):
+                raise ValueError(f"preview_distances must be a sequence of metres, got {v!r}")
             d = tuple(_number(k, x, 0.0, 1e3) for x in v)
             if not d:
                 raise ValueError("preview_distances must not be empty")
@@ -274,6 +292,7 @@ def make_config(action_mode: str = "tracks", **kwargs: Any) -> EnvConfig:
     cfg = replace(
         cfg, course=course, friction=check_friction(friction), events=events, reward=reward, **top
     )
+    check_corner_radius(cfg.course.corner_radius[0], cfg.course)
     # the physics substep must divide the control interval (raises naming both)
     from .physics import substeps_per_step
 
@@ -327,7 +346,7 @@ def parse_options(options: dict | None, cfg: EnvConfig) -> EpisodeOptions:
                 raise ValueError(f"gear must be an int 1..7, got {v!r}")
             out[k] = int(v)
         elif k == "corner_radius":
-            out[k] = _number(k, v, 2.0, 1e4)
+            out[k] = check_corner_radius(_number(k, v, 2.0, 1e4), cfg.course)
         elif k == "corner_angle":
             out[k] = _number(k, _angle(k, v, math.pi), 0.0, math.pi)
         elif k == "corner_direction":

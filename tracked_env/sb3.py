@@ -87,6 +87,7 @@ class CornerSB3VecEnv(VecEnv):
         return [self._attr_of(attr_name, i) for i in self._get_indices(indices)]
 
     def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
+        """Sets the attribute on the batch: it is one object, so for every env at once."""
         setattr(self.venv, attr_name, value)
 
     def env_method(

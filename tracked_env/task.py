@@ -14,9 +14,15 @@ import numpy as np
 
 from . import course as C
 from .config import EnvConfig, EpisodeOptions, FrictionConfig
-from .physics import VehicleBatch, differential_speeds, gear_table, settled_state
+from .physics import (
+    FrictionMap,
+    VehicleBatch,
+    differential_speeds,
+    gear_table,
+    settled_state,
+)
 from .physics import layout as L
-from .terrain import course_friction
+from .terrain import draw_friction, friction_map
 
 # ---------------------------------------------------------------- observation table
 
@@ -99,6 +105,7 @@ class CornerTask:
         self.last_reward_terms = {k: np.zeros(n) for k in REWARD_TERMS}
         self.loss_of_control = np.full(n, None, dtype=object)
         self.is_success = np.zeros(n, dtype=bool)
+        self.had_loss = np.zeros(n, dtype=bool)  # any loss of control this episode
 
     # ------------------------------------------------------------ reset
     def reset_vehicle(self, i: int, rng: np.random.Generator, opts: EpisodeOptions) -> None:
@@ -115,12 +122,12 @@ class CornerTask:
             cc.approach_length, radius, angle, direction, cc.exit_length, cc.road_width
         )
         fr = opts.friction
-        if fr is None or isinstance(fr, FrictionConfig):
-            fmap, desc = course_friction(
-                rng, fr or self.cfg.friction, None if self.open else self.courses[i]
-            )
-        else:  # a FrictionMap given directly
+        fcfg = fr if isinstance(fr, FrictionConfig) else self.cfg.friction
+        draw = draw_friction(rng, fcfg)  # drawn even when overridden: same stream
+        if isinstance(fr, FrictionMap):
             fmap, desc = fr, {"scenario": "custom"}
+        else:
+            fmap, desc = friction_map(draw, fcfg, None if self.open else self.courses[i])
         self.batch.set_map(i, fmap)
         self.friction_info[i] = desc
         speed = float(rng.uniform(*self.cfg.initial_speed))
@@ -136,6 +143,7 @@ class CornerTask:
             self.throttle[i] = min(1.0, speed / self.gear_max_speed[gear - 1])
         self.loss_of_control[i] = None
         self.is_success[i] = False
+        self.had_loss[i] = False
         for v in self.last_reward_terms.values():
             v[i] = 0.0
         self.batch.refresh(i)
@@ -182,7 +190,10 @@ class CornerTask:
         loc = self._events(out)
         self.loss_of_control[:] = loc
         lost = loc != None  # noqa: E711 (object array of str/None)
-        finished = ~lost & (self.progress >= self._length()) & (not self.open)
+        first_loss = lost & ~self.had_loss  # the penalty is charged once per episode
+        self.had_loss |= lost
+        reached_end = (self.progress >= self._length()) & (not self.open)
+        finished = reached_end & ~self.had_loss  # success: the end, never out of control
         self.is_success[:] = finished
         rw = self.cfg.reward
         half_w = 0.5 * self.cfg.course.road_width
@@ -191,7 +202,7 @@ class CornerTask:
             "reward_lateral": -rw.lateral
             * (self.lateral_error / half_w) ** 2
             * self.cfg.control_dt,
-            "reward_loss_of_control": -rw.loss_of_control * lost,
+            "reward_loss_of_control": -rw.loss_of_control * first_loss,
             "reward_finish": rw.finish * finished,
         }
         if self.open:
@@ -200,7 +211,7 @@ class CornerTask:
         reward = sum(terms.values())
         # a numerical failure always ends the episode: its state cannot go on
         stop_on_loc = (lost & self.cfg.events.terminate_on_loss_of_control) | (loc == "numerical")
-        terminated = stop_on_loc | finished
+        terminated = stop_on_loc | reached_end
         return self.observe(), reward, terminated
 
     def _length(self) -> np.ndarray:

@@ -10,7 +10,8 @@ Scenarios (``FrictionConfig.scenarios``):
 - ``step``: the friction changes at a point near the corner entry (dry to wet, or
   wet to dry).
 
-All randomness comes from the generator passed in, so a seeded env repeats.
+All randomness comes from the generator passed to :func:`draw_friction`, so a seeded
+env repeats; :func:`friction_map` builds the map from the draws.
 """
 
 from __future__ import annotations
@@ -27,49 +28,59 @@ from .physics import FrictionMap
 MAP_MARGIN = 4.0
 
 
-def draw_scenario(rng: np.random.Generator, cfg: FrictionConfig) -> str:
+#: Uniform draws a scenario may use for its geometry; every episode makes them all.
+N_SHAPE_DRAWS = 3
+
+
+def draw_friction(rng: np.random.Generator, cfg: FrictionConfig) -> dict:
+    """The episode's friction numbers: scenario, base and low mu, and the uniforms its
+    geometry uses. The same number of draws whatever the scenario (or an override), so
+    a friction choice never shifts the random stream of later episodes."""
     w = np.asarray(cfg.weights, dtype=float)
-    return str(cfg.scenarios[rng.choice(len(w), p=w / w.sum())])
-
-
-def course_friction(
-    rng: np.random.Generator, cfg: FrictionConfig, course: np.ndarray | None
-) -> tuple[FrictionMap, dict]:
-    """A friction map for one episode on ``course`` (None: the open ground).
-
-    Returns the map and a description (scenario name and its numbers) for ``info``.
-    """
-    scenario = draw_scenario(rng, cfg)
+    k = int(rng.choice(len(w), p=w / w.sum()))
     mu = float(rng.uniform(*cfg.mu))
     low = float(rng.uniform(*cfg.low_mu))
+    return {
+        "scenario": str(cfg.scenarios[k]),
+        "mu": mu,
+        "low_mu": low,
+        "u": rng.random(N_SHAPE_DRAWS),
+    }
+
+
+def friction_map(
+    draw: dict, cfg: FrictionConfig, course: np.ndarray | None
+) -> tuple[FrictionMap, dict]:
+    """The friction map of ``draw`` on ``course`` (None: the open ground), and its
+    description (scenario name and numbers) for the episode record."""
+    scenario, mu, low, u = draw["scenario"], draw["mu"], draw["low_mu"], draw["u"]
     desc: dict = {"scenario": scenario, "mu": mu}
     if scenario == "uniform":
         return FrictionMap.uniform(mu), desc
     desc["low_mu"] = low
     if course is None:
-        return _open_ground(rng, scenario, mu, low, desc), desc
+        return _open_ground(scenario, mu, low, u, desc), desc
 
     arc = course[RADIUS] * course[ANGLE]
     entry = course[APPROACH]
     if scenario == "patch":
-        start = entry + rng.uniform(-5.0, 0.5 * arc)
-        length = rng.uniform(0.3, 0.8) * arc + 5.0
+        start = entry - 5.0 + u[0] * (5.0 + 0.5 * arc)  # from 5 m before to mid-corner
+        length = (0.3 + 0.5 * u[1]) * arc + 5.0
         desc.update(start_m=start, length_m=length)
 
         def field(s, e):
             return np.where((s >= start) & (s < start + length), low, mu)
 
     elif scenario == "split":
-        side = 1 if rng.random() < 0.5 else -1
+        side = 1 if u[0] < 0.5 else -1
         desc.update(slippery_side="left" if side > 0 else "right")
 
         def field(s, e):
             return np.where(side * e > 0.0, low, mu)
 
     else:  # step
-        at = entry + rng.uniform(-10.0, 10.0)
-        wet_first = bool(rng.random() < 0.5)
-        before, after = (low, mu) if wet_first else (mu, low)
+        at = entry - 10.0 + 20.0 * u[0]  # within 10 m of the corner entry
+        before, after = (low, mu) if u[1] < 0.5 else (mu, low)
         desc.update(at_m=at, before_mu=before, after_mu=after)
 
         def field(s, e):
@@ -96,19 +107,18 @@ def _course_map(course: np.ndarray, field, cell: float) -> FrictionMap:
     return FrictionMap.from_function(mu_xy, (xa, xb), (ya, yb), cell)
 
 
-def _open_ground(rng, scenario: str, mu: float, low: float, desc: dict) -> FrictionMap:
+def _open_ground(scenario: str, mu: float, low: float, u: np.ndarray, desc: dict) -> FrictionMap:
     """Scenarios on unbounded ground, the vehicle starting at the origin heading +x."""
     if scenario == "patch":
-        start = float(rng.uniform(10.0, 30.0))
-        length = float(rng.uniform(10.0, 30.0))
+        start = 10.0 + 20.0 * u[0]
+        length = 10.0 + 20.0 * u[1]
         desc.update(start_m=start, length_m=length)
         return FrictionMap.patch(mu, low, (start, start + length), (-50.0, 50.0), cell=1.0)
     if scenario == "split":
-        left_slippery = bool(rng.random() < 0.5)
+        left_slippery = bool(u[0] < 0.5)
         desc.update(slippery_side="left" if left_slippery else "right")
         return FrictionMap.split(low if left_slippery else mu, mu if left_slippery else low, 0.0)
-    at = float(rng.uniform(10.0, 30.0))
-    wet_first = bool(rng.random() < 0.5)
-    before, after = (low, mu) if wet_first else (mu, low)
+    at = 10.0 + 20.0 * u[0]
+    before, after = (low, mu) if u[1] < 0.5 else (mu, low)
     desc.update(at_m=at, before_mu=before, after_mu=after)
     return FrictionMap.step(before, after, at)

@@ -44,6 +44,11 @@ BAD_KWARGS = [
     ({"max_track_speed": math.inf}, "max_track_speed"),
     ({"initial_speed": -2.0}, "initial_speed"),
     ({"observe_friction": "yes"}, "observe_friction"),
+    ({"corner_direction": [1]}, "corner_direction"),  # unhashable: still ValueError
+    ({"preview_distances": 5.0}, "preview_distances"),  # not a sequence
+    # tighter than half the 7 m road + 1.3 m: the inside edge would not be an arc
+    ({"corner_radius": (4.0, 20.0)}, "too tight"),
+    ({"corner_radius": 10.0, "road_width": 30.0}, "too tight"),
 ]
 
 
@@ -96,6 +101,8 @@ BAD_OPTIONS = [
     ({"friction": -0.1}, "friction"),
     ({"initial_speed": -1.0}, "initial_speed"),
     ({"initial_speed": math.nan}, "initial_speed"),
+    ({"corner_radius": 4.0}, "too tight"),
+    ({"corner_direction": {"left": 1}}, "corner_direction"),
 ]
 
 

@@ -10,6 +10,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
+from tracked_env.physics import FrictionMap
+
 from .conftest import ENV_IDS, GEAR_ID, TRACKS_ID, assert_rollouts_equal, random_actions, rollout
 
 #: short episodes so that a rollout crosses several resets without a seed
@@ -163,8 +165,11 @@ def test_options_apply_to_one_reset_only():
         {"corner_angle": 0.7},
         {"corner_direction": "left"},
         {"initial_speed": 3.0},
+        {"friction": 0.5},
+        {"friction": "split"},
+        {"friction": FrictionMap.uniform(0.3)},
     ],
-    ids=lambda o: next(iter(o)),
+    ids=lambda o: f"{next(iter(o))}={type(next(iter(o.values()))).__name__}",
 )
 def test_options_do_not_shift_later_episodes(override):
     """An override replaces one sample; the next episode is the one the same seed

@@ -75,7 +75,10 @@ def test_loss_of_control_without_termination():
         assert not term
         assert info["cost"] == (1.0 if info["loss_of_control"] is not None else 0.0)
     assert {i["loss_of_control"] for i in flagged} <= {"spin_out", "rollover"}
-    assert all(i["reward_loss_of_control"] < 0 for i in flagged)
+    # cost on every loss-of-control step; the reward penalty once, on the first
+    assert flagged[0]["reward_loss_of_control"] == -env.unwrapped.cfg.reward.loss_of_control
+    assert all(i["reward_loss_of_control"] == 0.0 for i in flagged[1:])
+    assert not any(info["is_success"] for _, _, _, info in hist)
 
 
 def test_road_departure_at_a_tight_corner():
@@ -342,3 +345,42 @@ def test_pitch_over_under_violent_braking_is_a_rollover_not_numerical():
     assert info["loss_of_control"] == "rollover"
     assert abs(info["pitch"]) > limit - 0.1  # ended at the pitch limit, not a side lifting
     assert abs(info["roll"]) < env.unwrapped.cfg.events.rollover_roll
+
+
+def test_no_success_after_a_loss_of_control():
+    """With terminate_on_loss_of_control=False an episode that lost control and then
+    reached the end terminates there without success (the issue: success is reaching
+    the end *without* loss of control). A short straight course: a spin of the hull on
+    low friction first (a spin-out), then full speed ahead to the finish."""
+    env = gym.make(
+        TRACKS_ID,
+        friction=0.3,
+        terminate_on_loss_of_control=False,
+        corner_angle=0.05,
+        corner_radius=40.0,
+        approach_length=15.0,
+        exit_length=5.0,
+        road_width=40.0,
+    )
+    env.reset(seed=0, options={"initial_speed": 6.0})
+    lost, done, info = False, False, {}
+    for k in range(600):
+        action = SPIN if k < 15 else np.array([1.0, 1.0], dtype=np.float32)
+        _, _, done, _, info = env.step(action)
+        lost |= info["loss_of_control"] is not None
+        if done:
+            break
+    assert lost and done and info["progress"] >= env.unwrapped.episode["course"]["length"]
+    assert not info["is_success"] and info["reward_finish"] == 0.0
+
+
+def test_a_numerical_blow_up_terminates_as_numerical_with_finite_observations():
+    """A state pushed past the solver's guard (here by hand: 250 m/s) is reported as
+    loss of control "numerical", ends the episode even when loss of control does not,
+    and the observation stays finite (the last good state is kept)."""
+    env = gym.make(TRACKS_ID, course="open", terminate_on_loss_of_control=False)
+    env.reset(seed=0)
+    env.unwrapped.task.batch.states[0, 6] = 250.0  # layout.U: body-x velocity
+    obs, _, terminated, _, info = env.step(np.zeros(2, dtype=np.float32))
+    assert terminated and info["loss_of_control"] == "numerical" and info["cost"] == 1.0
+    assert np.all(np.isfinite(obs))

@@ -50,16 +50,18 @@ reads the road. `CVRT-Corner-v0`:
 
 Per step: `reward_progress` (0.1 per metre along the centreline),
 `reward_lateral` (-0.5 (e / half width)^2 per second), `reward_loss_of_control`
-(-10, once), `reward_finish` (+10, once). Each term is in `info`.
+(-10, on the episode's first loss of control), `reward_finish` (+10 on reaching the
+end without any loss of control). Each term is in `info`.
 
 ## Episode end
 
 - Termination: loss of control, kind in `info["loss_of_control"]`, one of
   {", ".join(f'`"{k}"`' for k in LOC_KINDS)} (judged on the peaks over the step's
-  substeps); unless `terminate_on_loss_of_control=False`. `info["cost"]` is 1.0 on a
-  loss-of-control step.
-- Termination: success (`info["is_success"]`), reaching the end of the exit
-  straight in control.
+  substeps; road departure at the end of the step); unless
+  `terminate_on_loss_of_control=False` (a numerical failure always ends it).
+  `info["cost"]` is 1.0 on every loss-of-control step.
+- Termination: reaching the end of the exit straight; `info["is_success"]` if
+  control was never lost.
 - Truncation: the time limit (`max_episode_steps`, 600 steps = 60 s).
 
 Spin-out: |side slip| > `spin_out_side_slip` (0.5236 rad = 30 deg) above 1 m/s

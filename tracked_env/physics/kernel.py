@@ -495,8 +495,7 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
     ``meta`` (NMETA,): its friction map, sampled at every link each substep. Writes
     ``out`` (NOUT,): end-of-step outputs, the substeps' peaks, and a status code; on
     a blow-up the state is left at the last good substep and stepping stops. A
-    non-finite command leaves the state untouched with STATUS_BAD_COMMAND. Returns
-    the status.
+    non-finite command leaves the state untouched with STATUS_BAD_COMMAND.
     """
     h = solver.substep
     xs_station, c_station, xs_link, depth = geometry(hull, susp, track)
@@ -511,7 +510,7 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
 
     if not (math.isfinite(cmd[0]) and math.isfinite(cmd[1])):
         out[STATUS] = STATUS_BAD_COMMAND
-        return STATUS_BAD_COMMAND
+        return
     status = check_state(y, solver)
     peak_beta = 0.0
     peak_roll = 0.0
@@ -580,7 +579,6 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
     out[PEAK_PITCH] = max(peak_pitch, abs(y[THETA]))
     out[MIN_SIDE_LOAD] = min(min_load, side_loads_min(aux))
     out[STATUS] = status
-    return status
 
 
 @njit(cache=True, parallel=True)

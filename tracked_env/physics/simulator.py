@@ -176,13 +176,13 @@ class VehicleBatch:
                 f"commands must be finite; commands[{bad[0]}, {bad[1]}] is {cmd[tuple(bad)]!r}"
             )
         h, s, t, v = self.params
-        n_bad = self._kernel(
+        self._kernel(
             self.states, cmd, self.n_sub, h, s, t, v,
             self.grids, self.metas, self.map_index, self.outputs,
         )  # fmt: skip
         self.sim_time += self.control_dt
-        if n_bad and raise_on_blowup:
-            status = self.outputs[:, L.STATUS]
+        status = self.outputs[:, L.STATUS]
+        if raise_on_blowup and status.any():
             bad = np.flatnonzero(status != L.STATUS_OK)
             raise NumericalBlowUp(bad, status[bad].astype(int))
         return self.outputs
