@@ -17,11 +17,11 @@ from .config import EnvConfig, EpisodeOptions, FrictionConfig
 from .physics import (
     FrictionMap,
     VehicleBatch,
-    differential_speeds,
     gear_table,
     settled_state,
 )
 from .physics import layout as L
+from .physics.parameters import differential_speeds_unchecked
 from .terrain import draw_friction, friction_map
 
 # ---------------------------------------------------------------- observation table
@@ -173,7 +173,8 @@ class CornerTask:
         self.steer[:] = STEER_SIGN[steer_idx]
         self.throttle[:] = level / (self.cfg.throttle_levels - 1)
         mean = self.throttle * self.gear_max_speed[gear_idx]
-        left, right = differential_speeds(mean, self.gear_ratio[gear_idx], self.steer)
+        # indices checked by actions.check_actions, ratios from Table 1: no re-check
+        left, right = differential_speeds_unchecked(mean, self.gear_ratio[gear_idx], self.steer)
         return np.stack([left, right], axis=1)
 
     # ------------------------------------------------------------ step

@@ -163,17 +163,22 @@ def differential_speeds(mean_speed, steer_ratio, steer):
     """
     n = np.asarray(steer_ratio, dtype=np.float64)
     st = np.asarray(steer)
-    if not np.all(np.isin(st, (-1, 0, 1))):
+    if np.any(np.abs(st) > 1) or np.any(st != np.round(st)):
         raise ValueError(f"steer must be -1, 0 or +1, got {steer!r}")
-    if not np.all(np.isfinite(n) & (n >= 1.0)):
+    if not np.all(n >= 1.0) or not np.all(np.isfinite(n)):
         raise ValueError(f"steer_ratio must be finite and >= 1, got {steer_ratio!r}")
-    mean = np.asarray(mean_speed, dtype=np.float64)
-    outer = 2.0 * n / (n + 1.0) * mean
-    inner = 2.0 / (n + 1.0) * mean
-    left = np.where(st > 0, inner, np.where(st < 0, outer, mean))
-    right = np.where(st > 0, outer, np.where(st < 0, inner, mean))
+    left, right = differential_speeds_unchecked(np.asarray(mean_speed, dtype=np.float64), n, st)
     if left.ndim == 0:
         return float(left), float(right)
+    return left, right
+
+
+def differential_speeds_unchecked(mean: np.ndarray, n: np.ndarray, steer: np.ndarray):
+    """:func:`differential_speeds` for arrays already checked (the env's hot path)."""
+    outer = 2.0 * n / (n + 1.0) * mean
+    inner = 2.0 / (n + 1.0) * mean
+    left = np.where(steer > 0, inner, np.where(steer < 0, outer, mean))
+    right = np.where(steer > 0, outer, np.where(steer < 0, inner, mean))
     return left, right
 
 
