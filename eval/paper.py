@@ -118,6 +118,7 @@ def _mode_dict(mode: Mode) -> dict:
         "label": mode.dominant,
         "frequency_rad_s": mode.frequency,
         "damping_ratio": mode.damping_ratio,
+        "shares_bounce_roll_pitch": list(mode.shares),
     }
 
 

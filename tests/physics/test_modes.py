@@ -92,6 +92,17 @@ def test_free_modes_without_friction():
         assert modes[name].damping_ratio == pytest.approx(zeta(c, k, j), rel=1e-6), name
 
 
+def test_mode_shares_at_rest_are_pure():
+    """A level, symmetric hull at rest decouples bounce, roll and pitch (mirror
+    symmetries in y and, with equal stations, in x), so each mode's station
+    displacement is all its own: shares (1, 0, 0), (0, 1, 0), (0, 0, 1)."""
+    modes = modes_by_name(settled_state(), np.zeros(2), mu=0.0)
+    for k, name in enumerate(("bounce", "roll", "pitch")):
+        shares = np.array(modes[name].shares)
+        assert shares.sum() == pytest.approx(1.0)
+        assert shares[k] == pytest.approx(1.0, abs=1e-6), (name, shares)
+
+
 @pytest.mark.parametrize("speed", [0.0, 1.0], ids=["rest", "slow-straight"])
 def test_modes_pinned_by_friction(speed):
     """mu = 0.84: roll and pitch about the ground line,

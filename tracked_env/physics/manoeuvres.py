@@ -114,6 +114,9 @@ class Mode(NamedTuple):
     frequency: float  # undamped natural frequency |lambda| [rad/s]
     damping_ratio: float  # -Re(lambda)/|lambda| [-]
     dominant: str  # "bounce", "roll" or "pitch": largest station displacement share
+    # (bounce, roll, pitch) station-displacement shares, summing to 1: a coupled mode
+    # (roll and pitch in a hard turn) shows as two comparable shares
+    shares: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 #: States linearised by :func:`linear_modes` (X, Y and yaw are cyclic; belts decouple).
@@ -150,11 +153,13 @@ def linear_modes(
     modes = []
     for k in np.flatnonzero(lam.imag > 1e-6):
         share = np.abs(vec[:3, k]) * np.array([1.0, half_b, half_l])
+        share = share / share.sum()
         modes.append(
             Mode(
                 float(abs(lam[k])),
                 float(-lam[k].real / abs(lam[k])),
                 ("bounce", "roll", "pitch")[int(np.argmax(share))],
+                (float(share[0]), float(share[1]), float(share[2])),
             )
         )
     return sorted(modes, key=lambda m: -m.frequency)
