@@ -1,8 +1,9 @@
 """Training with Stable-Baselines3 PPO through the native-batch adapter.
 
-The smoke test is real training (a few PPO updates, seconds on 2 cores) and runs in
-CI; the slow one checks that PPO learns something: after a short run its return beats
-a random policy's on the same seeded episodes.
+The smoke test is real training (a few PPO updates, seconds on 2 cores); the second
+checks that PPO learns: after 60k steps (about 10 s on 2 cores) its mean return beats a
+random policy's on the same seeded episodes by a wide margin (measured: +13.9 against
+-9.5; random driving always loses control, the trained policy mostly finishes).
 """
 
 from __future__ import annotations
@@ -48,7 +49,6 @@ def _mean_return(venv, policy, episodes: int) -> float:
     return float(np.mean(returns[:episodes]))
 
 
-@pytest.mark.slow
 def test_ppo_beats_a_random_policy():
     venv = make_vec_env(TRACKS_ID, n_envs=16, seed=1, monitor=False)
     model = PPO("MlpPolicy", venv, n_steps=128, batch_size=512, seed=1, device="cpu")
@@ -58,4 +58,4 @@ def test_ppo_beats_a_random_policy():
     random_return = _mean_return(venv, lambda o: rng.uniform(-1, 1, (16, 2)), 64)
     venv.seed(123)
     ppo_return = _mean_return(venv, lambda o: model.predict(o, deterministic=True)[0], 64)
-    assert ppo_return > random_return + 1.0
+    assert ppo_return > random_return + 10.0

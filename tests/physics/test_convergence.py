@@ -119,6 +119,8 @@ def radau_reference(mu: float, duration: float, sample_times: np.ndarray):
         (0.84, 20.0, 0.01),
     ],
 )
+# scipy's finite-difference Jacobian probes overflow harmlessly on the stiff friction
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")
 def test_default_step_matches_radau_reference(paper_runs, mu, duration, rel):
     run = paper_runs[(mu, +1)]
     t_ref, slip_ref, roll_ref = radau_reference(mu, duration, run.t)
