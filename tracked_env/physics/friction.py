@@ -140,18 +140,25 @@ class FrictionMap:
         return cls(grid, x0=xa, y0=ya, cell=cell)
 
 
+def fill_slot(slot: np.ndarray, grid: np.ndarray) -> None:
+    """Copy ``grid`` into the corner of a larger ``slot``, repeating its far edge cells,
+    which leaves the clamped sampling rule, and so every value, unchanged."""
+    ny, nx = grid.shape
+    slot[:ny, :nx] = grid
+    slot[:ny, nx:] = grid[:, -1:]
+    slot[ny:, :] = slot[ny - 1 : ny, :]
+
+
 def stack_maps(maps: Sequence[FrictionMap]) -> tuple[np.ndarray, np.ndarray]:
     """Stack maps for the batch kernel: grids (G, ny, nx) and metas (G, NMETA).
 
-    Smaller grids are padded at their far edges by repeating the edge cells, which
-    leaves the clamped sampling rule, and so every value, unchanged.
+    Smaller grids are padded by :func:`fill_slot`.
     """
     ny = max(m.grid.shape[0] for m in maps)
     nx = max(m.grid.shape[1] for m in maps)
     grids = np.empty((len(maps), ny, nx))
     metas = np.empty((len(maps), NMETA))
     for g, m in enumerate(maps):
-        a, b = m.grid.shape
-        grids[g] = np.pad(m.grid, ((0, ny - a), (0, nx - b)), mode="edge")
+        fill_slot(grids[g], m.grid)
         metas[g] = m.meta
     return grids, metas

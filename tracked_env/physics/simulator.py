@@ -12,7 +12,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from . import layout as L
-from .friction import FrictionMap, stack_maps
+from .friction import FrictionMap, fill_slot, stack_maps
 from .kernel import (
     AUX_F0,
     N_AUX,
@@ -40,15 +40,6 @@ class NumericalBlowUp(RuntimeError):
             f"vehicle {i}: {L.STATUS_MESSAGES[int(c)]}" for i, c in zip(indices, codes, strict=True)
         )
         super().__init__(f"numerical blow-up ({what})")
-
-
-def _fill_slot(slot: np.ndarray, grid: np.ndarray) -> None:
-    """Copy ``grid`` into the corner of a larger ``slot``, repeating its far edges, which
-    leaves every value of the clamped sampling rule unchanged."""
-    ny, nx = grid.shape
-    slot[:ny, :nx] = grid
-    slot[:ny, nx:] = grid[:, -1:]
-    slot[ny:, :] = slot[ny - 1 : ny, :]
 
 
 def settled_state(
@@ -136,9 +127,9 @@ class VehicleBatch:
         if ny > sy or nx > sx:  # grow every slot, with headroom so this stays rare
             grids = np.empty((self.n, max(ny, int(1.25 * sy)), max(nx, int(1.25 * sx))))
             for g in range(self.n):
-                _fill_slot(grids[g], self.grids[g, :sy, :sx])
+                fill_slot(grids[g], self.grids[g, :sy, :sx])
             self.grids = grids
-        _fill_slot(self.grids[index], fmap.grid)
+        fill_slot(self.grids[index], fmap.grid)
         self.metas[index] = fmap.meta
 
     def reset(self, index: int, state: np.ndarray) -> None:
