@@ -38,10 +38,10 @@ def _norm(a, b):
     return math.sqrt(a * a + b * b)  # not hypot: these lengths cannot overflow
 
 
-@njit(cache=True)
-def course_length(c):
-    """Centreline length [m] from the start to the end of the exit straight."""
-    return c[APPROACH] + c[RADIUS] * c[ANGLE] + c[EXIT]
+def course_length(c: np.ndarray) -> np.ndarray | float:
+    """Centreline length [m] from the start to the end of the exit straight, of one
+    course row (NCOURSE,) or of every row of a batch (N, NCOURSE)."""
+    return c[..., APPROACH] + c[..., RADIUS] * c[..., ANGLE] + c[..., EXIT]
 
 
 @njit(cache=True)

@@ -158,7 +158,7 @@ class CornerTask:
                 corner_radius=float(c[C.RADIUS]),
                 corner_angle=float(c[C.ANGLE]),
                 corner_direction="left" if c[C.DIRECTION] > 0 else "right",
-                length=float(self._length()[i]),
+                length=float(C.course_length(c)),
                 road_width=float(c[C.WIDTH]),
             )
         return {"course": course, "friction": dict(self.friction_info[i])}
@@ -193,7 +193,7 @@ class CornerTask:
         lost = loc != None  # noqa: E711 (object array of str/None)
         first_loss = lost & ~self.had_loss  # the penalty is charged once per episode
         self.had_loss |= lost
-        reached_end = (self.progress >= self._length()) & (not self.open)
+        reached_end = (self.progress >= C.course_length(self.courses)) & (not self.open)
         finished = reached_end & ~self.had_loss  # success: the end, never out of control
         self.is_success[:] = finished
         rw = self.cfg.reward
@@ -214,10 +214,6 @@ class CornerTask:
         stop_on_loc = (lost & self.cfg.events.terminate_on_loss_of_control) | (loc == "numerical")
         terminated = stop_on_loc | reached_end
         return self.observe(), reward, terminated
-
-    def _length(self) -> np.ndarray:
-        c = self.courses
-        return c[:, C.APPROACH] + c[:, C.RADIUS] * c[:, C.ANGLE] + c[:, C.EXIT]
 
     def _track(self, idx: np.ndarray) -> None:
         """Course-relative progress, lateral and heading error, curvature preview."""
