@@ -14,6 +14,7 @@ import numpy as np
 
 from . import course as C
 from .config import EnvConfig, EpisodeOptions, FrictionConfig
+from .events import loss_of_control
 from .physics import (
     FrictionMap,
     VehicleBatch,
@@ -50,8 +51,6 @@ CURVATURE_SCALE = 0.1
 GEAR_OBSERVATION = (("gear", "-", 1.0), ("steer", "-", 1.0), ("throttle", "-", 1.0))
 FRICTION_OBSERVATION = (("friction_left", "-", 1.0), ("friction_right", "-", 1.0))
 
-#: Loss-of-control kinds, by priority when several happen in one step.
-LOC_KINDS = ("numerical", "rollover", "spin_out", "road_departure")
 REWARD_TERMS = ("reward_progress", "reward_lateral", "reward_loss_of_control", "reward_finish")
 #: Steer index of the gear action -> steer sign (+1 left turn, ISO).
 STEER_SIGN = np.array([1, 0, -1])
@@ -244,24 +243,8 @@ class CornerTask:
 
     def _events(self, out: np.ndarray) -> np.ndarray:
         """Loss-of-control kind per vehicle (object array of str or None)."""
-        ev = self.cfg.events
-        s = self.batch.states
-        speed = np.hypot(s[:, L.U], s[:, L.V])
-        flags = {
-            "numerical": out[:, L.STATUS] != L.STATUS_OK,
-            "rollover": (out[:, L.MIN_SIDE_LOAD] <= 0.0)
-            | (out[:, L.PEAK_ROLL] > ev.rollover_roll)
-            | (out[:, L.PEAK_PITCH] > ev.rollover_pitch),
-            "spin_out": (out[:, L.PEAK_SIDE_SLIP] > ev.spin_out_side_slip)
-            & (speed > ev.spin_out_min_speed),
-            "road_departure": np.zeros(self.n, dtype=bool)
-            if self.open
-            else np.abs(self.lateral_error) > 0.5 * self.cfg.course.road_width,
-        }
-        loc = np.full(self.n, None, dtype=object)
-        for kind in reversed(LOC_KINDS):  # highest priority written last
-            loc[flags[kind]] = kind
-        return loc
+        half = None if self.open else 0.5 * self.cfg.course.road_width
+        return loss_of_control(self.batch.states, out, self.lateral_error, self.cfg.events, half)
 
     # ------------------------------------------------------------ observation and info
     def observe(self, idx: np.ndarray | slice = slice(None)) -> np.ndarray:

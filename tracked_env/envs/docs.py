@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from ..config import KWARGS, OPTIONS, make_config
-from ..task import LOC_KINDS, observation_table
+from ..events import LOC_KINDS
+from ..task import observation_table
 
 
 def observation_markdown(action_mode: str = "tracks", **kwargs) -> str:
