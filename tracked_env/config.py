@@ -1,29 +1,446 @@
-"""The env's non-physics settings: one tree of frozen dataclasses, built in one place.
+"""The env's non-physics settings: one tree of frozen dataclasses and one table.
 
-:func:`make_config` turns the flat constructor kwargs (what ``gymnasium.make(id,
-**kwargs)`` and the RL Zoo's ``--env-kwargs`` pass) into an :class:`EnvConfig`,
-checking every value; an unknown name or impossible value raises ``ValueError``
-naming it. Per-episode overrides come through ``reset(options=...)`` and are checked
-by :func:`parse_options`. Units: SI; angles in radians (an angle that only makes sense
-in degrees is rejected with a hint).
+:data:`SETTINGS` is the table of every constructor kwarg: its name, the config section
+and field it sets, the parser that checks it (with its bounds and unit) and what it
+means. It drives :func:`make_config` (``gymnasium.make(id, **kwargs)``, the RL Zoo's
+``--env-kwargs``), the checks the config types run on themselves (an
+:class:`EnvConfig` built directly is checked as strictly as one built from kwargs),
+the reset options (:data:`OPTIONS`, whose bounds are the kwargs'), the env docstring
+and the README's list (:func:`settings_markdown`). A whole configuration can be passed
+as one object, ``gymnasium.make(id, config=EnvConfig(...))``, and round-trips through
+YAML (:func:`to_yaml`, :func:`from_yaml`).
+
+Units: SI; angles in radians (an angle that only makes sense in degrees is rejected
+with a hint). Every bad value raises ``ValueError`` naming it.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
 
-from .physics import FrictionMap, VehicleParams, gear_table, validate
+from .physics import FrictionMap, VehicleParams, gear_table, substeps_per_step, validate
 from .physics.friction import MU_MAX
 
 Range = tuple[float, float]
 
 SCENARIOS = ("uniform", "patch", "split", "step")
 ACTION_MODES = ("tracks", "gear")
+#: default relative weights of the scenarios, in SCENARIOS order
+DEFAULT_WEIGHTS = (0.4, 0.2, 0.2, 0.2)
 DIRECTIONS = {"left": 1, "right": -1, "random": 0, 1: 1, -1: -1, 0: 0}
+N_GEARS = 7
+
+
+# ---------------------------------------------------------------- parsers
+# A parser checks one value and returns it in canonical form; ``name`` is what the
+# error message calls the value. ``describe`` gives its type and bounds for the docs.
+
+
+def _is_number(value: Any) -> bool:
+    return not isinstance(value, (bool, np.bool_)) and isinstance(
+        value, (int, float, np.integer, np.floating)
+    )
+
+
+@dataclass(frozen=True)
+class Number:
+    """A finite number in ``[lo, hi]``; ``angle``: radians, a value > ``hi`` hints degrees."""
+
+    lo: float = -math.inf
+    hi: float = math.inf
+    unit: str = ""
+    angle: bool = False
+
+    def __call__(self, name: str, value: Any) -> float:
+        if not _is_number(value):
+            raise ValueError(f"{name} must be a number, got {value!r}")
+        v = float(value)
+        if self.angle and math.isfinite(v) and abs(v) > self.hi:
+            raise ValueError(
+                f"{name} is in radians and must be <= {self.hi:.4g}, got {value!r} "
+                f"(for degrees use math.radians)"
+            )
+        if not (math.isfinite(v) and self.lo <= v <= self.hi):
+            raise ValueError(
+                f"{name} must be a finite number in [{self.lo:g}, {self.hi:g}], got {value!r}"
+            )
+        return v
+
+    def describe(self) -> str:
+        unit = "rad" if self.angle else self.unit
+        return f"number in [{self.lo:.4g}, {self.hi:.4g}]" + (f" {unit}" if unit else "")
+
+
+@dataclass(frozen=True)
+class Span:
+    """A number (fixed) or a ``(low, high)`` range drawn per episode, within bounds."""
+
+    lo: float
+    hi: float
+    unit: str = ""
+    angle: bool = False
+
+    @property
+    def scalar(self) -> Number:
+        return Number(self.lo, self.hi, self.unit, self.angle)
+
+    def __call__(self, name: str, value: Any) -> Range:
+        if isinstance(value, (list, tuple, np.ndarray)):
+            if len(value) != 2:
+                raise ValueError(f"{name} must be a number or a (low, high) pair, got {value!r}")
+            a, b = self.scalar(name, value[0]), self.scalar(name, value[1])
+            if a > b:
+                raise ValueError(f"{name} range must have low <= high, got {value!r}")
+            return (a, b)
+        v = self.scalar(name, value)
+        return (v, v)
+
+    def describe(self) -> str:
+        unit = "rad" if self.angle else self.unit
+        return f"number or (low, high) in [{self.lo:.4g}, {self.hi:.4g}]" + (
+            f" {unit}" if unit else ""
+        )
+
+
+@dataclass(frozen=True)
+class Integer:
+    lo: int
+    hi: int
+
+    def __call__(self, name: str, value: Any) -> int:
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+            raise ValueError(f"{name} must be an int in {self.lo}..{self.hi}, got {value!r}")
+        if not self.lo <= value <= self.hi:
+            raise ValueError(f"{name} must be an int in {self.lo}..{self.hi}, got {value!r}")
+        return int(value)
+
+    def describe(self) -> str:
+        return f"int in {self.lo}..{self.hi}"
+
+
+@dataclass(frozen=True)
+class Flag:
+    def __call__(self, name: str, value: Any) -> bool:
+        if not isinstance(value, (bool, np.bool_)):
+            raise ValueError(f"{name} must be True or False, got {value!r}")
+        return bool(value)
+
+    def describe(self) -> str:
+        return "bool"
+
+
+@dataclass(frozen=True)
+class Choice:
+    values: tuple
+
+    def __call__(self, name: str, value: Any) -> Any:
+        hashable = isinstance(value, (str, int, np.integer))
+        if not hashable or isinstance(value, (bool, np.bool_)) or value not in self.values:
+            raise ValueError(f"{name} must be one of {list(self.values)}, got {value!r}")
+        return value
+
+    def describe(self) -> str:
+        return " / ".join(f"`{v!r}`" for v in self.values)
+
+
+@dataclass(frozen=True)
+class Direction:
+    """``'left'`` / +1, ``'right'`` / -1, ``'random'`` / 0 -> +1, -1, 0."""
+
+    def __call__(self, name: str, value: Any) -> int:
+        hashable = isinstance(value, (str, int, np.integer))
+        if isinstance(value, (bool, np.bool_)) or not hashable or value not in DIRECTIONS:
+            raise ValueError(f"{name} must be 'left', 'right', 'random', +1 or -1, got {value!r}")
+        return DIRECTIONS[value]
+
+    def describe(self) -> str:
+        return "`'left'` / `'right'` / `'random'` (or +1 / -1 / 0)"
+
+
+@dataclass(frozen=True)
+class Distances:
+    """A non-empty sequence of numbers in ``[lo, hi]`` -> tuple."""
+
+    lo: float
+    hi: float
+    unit: str = "m"
+
+    def __call__(self, name: str, value: Any) -> tuple[float, ...]:
+        if not isinstance(value, (list, tuple, np.ndarray)):
+            raise ValueError(f"{name} must be a sequence of {self.unit}, got {value!r}")
+        d = tuple(Number(self.lo, self.hi)(name, x) for x in value)
+        if not d:
+            raise ValueError(f"{name} must not be empty")
+        return d
+
+    def describe(self) -> str:
+        return f"sequence of numbers in [{self.lo:g}, {self.hi:g}] {self.unit}"
+
+
+@dataclass(frozen=True)
+class ThirdGearRatio:
+    def __call__(self, name: str, value: Any) -> str:
+        if not isinstance(value, str):
+            raise ValueError(f"{name} must be 'measured' or 'table', got {value!r}")
+        gear_table(value)  # raises naming the value
+        return value
+
+    def describe(self) -> str:
+        return "`'measured'` (n = 1.69) / `'table'` (1.6)"
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    def __call__(self, name: str, value: Any) -> VehicleParams:
+        if not isinstance(value, VehicleParams):
+            raise ValueError(f"{name} must be a VehicleParams, got {type(value).__name__}")
+        return validate(value)
+
+    def describe(self) -> str:
+        return "`tracked_env.physics.VehicleParams`"
+
+
+@dataclass(frozen=True)
+class FrictionSpec:
+    """``friction``: a number or ``(low, high)`` range (uniform friction), a scenario
+    name, a sequence of names, or a :class:`FrictionConfig`; -> a FrictionConfig built
+    on ``base`` (the scenario weights of the chosen names are kept)."""
+
+    def __call__(self, name: str, value: Any, base: FrictionConfig) -> FrictionConfig:
+        if isinstance(value, FrictionConfig):
+            return value  # checked by its own __post_init__
+        if isinstance(value, str):
+            value = (value,)
+        if isinstance(value, (list, tuple)) and value and all(isinstance(v, str) for v in value):
+            for v in value:
+                if v not in SCENARIOS:
+                    raise ValueError(f"unknown {name} scenario {v!r}; choose from {SCENARIOS}")
+            weights = dict(zip(SCENARIOS, DEFAULT_WEIGHTS, strict=True))
+            weights.update(zip(base.scenarios, base.weights, strict=True))
+            w = tuple(weights[v] for v in value)
+            return replace(base, scenarios=tuple(value), weights=w)
+        mu = Span(0.0, MU_MAX)(name, value)
+        return replace(base, scenarios=("uniform",), weights=(1.0,), mu=mu)
+
+    def describe(self) -> str:
+        return (
+            f"number or (low, high) in [0, {MU_MAX:g}], a scenario name "
+            f"({', '.join(SCENARIOS)}) or a list of them, or a `FrictionConfig`"
+        )
+
+
+# ---------------------------------------------------------------- the table
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One constructor kwarg: ``section.attr`` of :class:`EnvConfig` (section ``None``:
+    a top-level field; ``attr`` ``None``: the whole section, as ``friction``)."""
+
+    name: str
+    section: str | None
+    attr: str | None
+    parser: Callable
+    doc: str
+
+    def check(self, value: Any) -> Any:
+        """The canonical form of ``value`` as this setting's field holds it."""
+        return self.parser(self.name, value)
+
+
+SETTINGS: tuple[Setting, ...] = (
+    # course
+    Setting(
+        "course",
+        "course",
+        "kind",
+        Choice(("corner", "open")),
+        "`'open'`: unbounded flat ground, no road",
+    ),
+    Setting(
+        "approach_length",
+        "course",
+        "approach_length",
+        Number(0.0, 1e4, "m"),
+        "straight before the corner",
+    ),
+    Setting(
+        "exit_length",
+        "course",
+        "exit_length",
+        Number(0.0, 1e4, "m"),
+        "straight after it; its end is the finish",
+    ),
+    Setting("road_width", "course", "road_width", Number(3.0, 100.0, "m"), "road width"),
+    Setting(
+        "corner_radius",
+        "course",
+        "corner_radius",
+        Span(2.0, 1e4, "m"),
+        "centreline radius, drawn per episode; at least half the road width"
+        " + half the track ground length",
+    ),
+    Setting(
+        "corner_angle",
+        "course",
+        "corner_angle",
+        Span(0.0, math.pi, angle=True),
+        "heading change, drawn per episode",
+    ),
+    Setting("corner_direction", "course", "corner_direction", Direction(), "corner direction"),
+    # friction
+    Setting(
+        "friction",
+        "friction",
+        None,
+        FrictionSpec(),
+        "friction scenarios drawn per episode, or uniform friction",
+    ),
+    Setting(
+        "low_friction",
+        "friction",
+        "low_mu",
+        Span(0.0, MU_MAX),
+        "friction of the patch, the slippery verge, the wet side of a step",
+    ),
+    Setting(
+        "friction_cell",
+        "friction",
+        "cell",
+        Number(0.05, 10.0, "m"),
+        "friction-map resolution of non-uniform scenarios",
+    ),
+    # events
+    Setting(
+        "spin_out_side_slip",
+        "events",
+        "spin_out_side_slip",
+        Number(1e-3, math.pi, angle=True),
+        "side slip magnitude beyond this (above `spin_out_min_speed`) is a spin-out",
+    ),
+    Setting(
+        "spin_out_min_speed",
+        "events",
+        "spin_out_min_speed",
+        Number(0.0, 100.0, "m/s"),
+        "below this speed no spin-out is judged",
+    ),
+    Setting(
+        "rollover_roll",
+        "events",
+        "rollover_roll",
+        Number(1e-3, math.pi, angle=True),
+        "roll magnitude beyond this is a rollover",
+    ),
+    Setting(
+        "rollover_pitch",
+        "events",
+        "rollover_pitch",
+        Number(1e-3, math.pi, angle=True),
+        "pitch magnitude beyond this is a rollover over the vehicle's end",
+    ),
+    Setting(
+        "terminate_on_loss_of_control",
+        "events",
+        "terminate_on_loss_of_control",
+        Flag(),
+        "end the episode at a loss of control (a numerical failure always does)",
+    ),
+    # reward
+    Setting(
+        "reward_progress",
+        "reward",
+        "progress",
+        Number(0.0, 1e6),
+        "reward per metre of progress along the centreline",
+    ),
+    Setting(
+        "reward_lateral",
+        "reward",
+        "lateral",
+        Number(0.0, 1e6),
+        "penalty per second at the road edge: -w (e / half width)^2 dt",
+    ),
+    Setting(
+        "reward_loss_of_control",
+        "reward",
+        "loss_of_control",
+        Number(0.0, 1e6),
+        "one-off penalty at the first loss of control",
+    ),
+    Setting(
+        "reward_finish",
+        "reward",
+        "finish",
+        Number(0.0, 1e6),
+        "one-off bonus for reaching the end in control",
+    ),
+    # top level
+    Setting(
+        "max_track_speed",
+        None,
+        "max_track_speed",
+        Number(0.1, 50.0, "m/s"),
+        "belt speed at action +-1 (`CVRT-Corner-v0`)",
+    ),
+    Setting(
+        "control_dt",
+        None,
+        "control_dt",
+        Number(1e-3, 1.0, "s"),
+        "one env step; a whole multiple of the physics substep (0.01 s)",
+    ),
+    Setting(
+        "initial_speed",
+        None,
+        "initial_speed",
+        Span(0.0, 30.0, "m/s"),
+        "speed straight ahead at reset, settled on the suspension",
+    ),
+    Setting(
+        "throttle_levels",
+        None,
+        "throttle_levels",
+        Integer(2, 101),
+        "throttle indices 0..K-1 (`CVRT-CornerGear-v0`)",
+    ),
+    Setting(
+        "observe_friction",
+        None,
+        "observe_friction",
+        Flag(),
+        "append the friction under each track to the observation",
+    ),
+    Setting(
+        "preview_distances",
+        None,
+        "preview_distances",
+        Distances(0.0, 1e3),
+        "curvature preview distances ahead",
+    ),
+    Setting(
+        "third_gear_ratio", None, "third_gear_ratio", ThirdGearRatio(), "third gear's steer ratio"
+    ),
+    Setting("vehicle_params", None, "vehicle", Vehicle(), "the vehicle's physical parameters"),
+)
+SETTINGS_BY_NAME = {s.name: s for s in SETTINGS}
+#: Every constructor kwarg besides ``config`` and ``render_mode``.
+KWARGS = tuple(SETTINGS_BY_NAME)
+
+
+def _check_fields(obj: Any, section: str | None) -> None:
+    """Canonicalise and check ``obj``'s fields that the table describes."""
+    for s in SETTINGS:
+        if s.section == section and s.attr is not None:
+            object.__setattr__(obj, s.attr, s.check(getattr(obj, s.attr)))
+
+
+# ---------------------------------------------------------------- config types
 
 
 @dataclass(frozen=True)
@@ -38,31 +455,52 @@ class CourseConfig:
     corner_angle: Range = (math.pi / 4, 2 * math.pi / 3)  # [rad] heading change
     corner_direction: int = 0  # +1 left, -1 right, 0 random
 
+    def __post_init__(self) -> None:
+        _check_fields(self, "course")
+
 
 @dataclass(frozen=True)
 class FrictionConfig:
     """Friction scenarios sampled per episode."""
 
     scenarios: tuple[str, ...] = SCENARIOS  # drawn from, with `weights`
-    weights: tuple[float, ...] = (0.4, 0.2, 0.2, 0.2)
+    weights: tuple[float, ...] = DEFAULT_WEIGHTS
     mu: Range = (0.15, 0.9)  # [-] base (road) friction: wet to dry
     low_mu: Range = (0.1, 0.3)  # [-] the patch, the slippery verge, the wet side of a step
     cell: float = 1.0  # [m] friction-map resolution of non-uniform scenarios (kwarg friction_cell)
 
+    def __post_init__(self) -> None:
+        scenarios = tuple(self.scenarios)
+        for s in scenarios:
+            if s not in SCENARIOS:
+                raise ValueError(f"unknown friction scenario {s!r}; choose from {SCENARIOS}")
+        if not scenarios:
+            raise ValueError("friction scenarios must not be empty")
+        weights = tuple(Number(0.0, math.inf)("friction weight", w) for w in self.weights)
+        if len(weights) != len(scenarios):
+            raise ValueError(f"friction weights {self.weights} must be >= 0, one per scenario")
+        if sum(weights) <= 0:
+            raise ValueError("friction weights must not all be zero")
+        object.__setattr__(self, "scenarios", scenarios)
+        object.__setattr__(self, "weights", weights)
+        object.__setattr__(self, "mu", Span(0.0, MU_MAX)("friction", self.mu))
+        _check_fields(self, "friction")
+
 
 @dataclass(frozen=True)
 class EventConfig:
-    """Loss-of-control detection."""
+    """Loss-of-control thresholds (the rule: :func:`tracked_env.events.loss_of_control`)."""
 
     spin_out_side_slip: float = math.radians(30.0)  # [rad] |side slip| beyond this ...
     spin_out_min_speed: float = 1.0  # [m/s] ... at more than this speed is a spin-out
     rollover_roll: float = math.radians(40.0)  # [rad] |roll| beyond this is a rollover
-    # [rad] |pitch| beyond this is a rollover over the vehicle's end. The model, like
-    # the paper's, has no suspension bump stops, so violent braking or reversing on
-    # mu >~ 0.6 can tip it over its front stations (a real CVR(T)'s limited wheel
-    # travel would stop that); 30 deg ends the episode long before the Euler chart.
+    # [rad] |pitch| beyond this is a rollover over the vehicle's end; 30 deg ends the
+    # episode long before the Euler chart.
     rollover_pitch: float = math.radians(30.0)
     terminate_on_loss_of_control: bool = True
+
+    def __post_init__(self) -> None:
+        _check_fields(self, "events")
 
 
 @dataclass(frozen=True)
@@ -74,12 +512,27 @@ class RewardConfig:
     loss_of_control: float = 10.0  # one-off penalty
     finish: float = 10.0  # one-off bonus for reaching the end in control
 
+    def __post_init__(self) -> None:
+        _check_fields(self, "reward")
+
+
+SECTIONS = {
+    "course": CourseConfig,
+    "friction": FrictionConfig,
+    "events": EventConfig,
+    "reward": RewardConfig,
+}
+
 
 @dataclass(frozen=True)
 class EnvConfig:
-    """Everything an env instance needs besides its random generator."""
+    """Everything an env instance needs besides its random generator.
 
-    action_mode: str = "tracks"  # "tracks" (Box) or "gear" (MultiDiscrete)
+    Checked on construction (each section checks itself; here the checks that span
+    sections). ``action_mode`` ``None`` means "the env's": the env id decides it.
+    """
+
+    action_mode: str | None = None  # "tracks" (Box) or "gear" (MultiDiscrete)
     course: CourseConfig = field(default_factory=CourseConfig)
     friction: FrictionConfig = field(default_factory=FrictionConfig)
     events: EventConfig = field(default_factory=EventConfig)
@@ -93,223 +546,112 @@ class EnvConfig:
     third_gear_ratio: str = "measured"  # n = 1.69, or "table" for 1.6
     vehicle: VehicleParams = field(default_factory=VehicleParams)
 
-
-# ---------------------------------------------------------------- value checks
-
-
-def _number(name: str, value: Any, lo: float = -math.inf, hi: float = math.inf) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ValueError(f"{name} must be a number, got {value!r}")
-    v = float(value)
-    if not (math.isfinite(v) and lo <= v <= hi):
-        raise ValueError(f"{name} must be a finite number in [{lo}, {hi}], got {value!r}")
-    return v
-
-
-def _range(name: str, value: Any, lo: float, hi: float) -> Range:
-    """A number (fixed) or a (low, high) pair, both within [lo, hi]."""
-    if isinstance(value, (list, tuple, np.ndarray)):
-        if len(value) != 2:
-            raise ValueError(f"{name} must be a number or a (low, high) pair, got {value!r}")
-        a, b = _number(name, value[0], lo, hi), _number(name, value[1], lo, hi)
-        if a > b:
-            raise ValueError(f"{name} range must have low <= high, got {value!r}")
-        return (a, b)
-    v = _number(name, value, lo, hi)
-    return (v, v)
-
-
-def _angle(name: str, value: Any, hi: float) -> Any:
-    """Radians: a value beyond ``hi`` is almost surely degrees, say so."""
-    vals = value if isinstance(value, (list, tuple)) else [value]
-    for v in vals:
-        if isinstance(v, (int, float)) and not isinstance(v, bool) and abs(v) > hi:
+    def __post_init__(self) -> None:
+        if self.action_mode is not None and self.action_mode not in ACTION_MODES:
             raise ValueError(
-                f"{name} is in radians and must be <= {hi:.4g}, got {value!r} "
-                f"(for degrees use math.radians)"
+                f"action_mode must be one of {ACTION_MODES} (or None), got {self.action_mode!r}"
             )
-    return value
+        for name, cls in SECTIONS.items():
+            if not isinstance(getattr(self, name), cls):
+                raise ValueError(
+                    f"{name} must be a {cls.__name__}, got {type(getattr(self, name)).__name__}"
+                )
+        _check_fields(self, None)
+        check_corner_radius(self.course.corner_radius[0], self)
+        # the physics substep must divide the control interval (raises naming both)
+        substeps_per_step(self.control_dt, self.vehicle.solver.substep)
 
 
-def _direction(name: str, value: Any) -> int:
-    hashable = isinstance(value, (str, int, np.integer))
-    if isinstance(value, (bool, np.bool_)) or not hashable or value not in DIRECTIONS:
-        raise ValueError(f"{name} must be 'left', 'right', 'random', +1 or -1, got {value!r}")
-    return DIRECTIONS[value]
+def corner_radius_margin(vehicle: VehicleParams) -> float:
+    """[m] How far a corner's centreline radius must exceed the road's half width:
+    half the track ground length, so the inside road edge is a real arc the hull can
+    cross (1.3 m for the CVR(T))."""
+    return 0.5 * vehicle.suspension.ground_length
 
 
-def _friction(value: Any, base: FrictionConfig) -> FrictionConfig:
-    """``friction``: a number, a (low, high) range (uniform friction), a scenario name,
-    a sequence of scenario names, or a :class:`FrictionConfig`."""
-    if isinstance(value, FrictionConfig):
-        return check_friction(value)
-    if isinstance(value, str):
-        value = (value,)
-    if isinstance(value, (list, tuple)) and value and all(isinstance(v, str) for v in value):
-        for v in value:
-            if v not in SCENARIOS:
-                raise ValueError(f"unknown friction scenario {v!r}; choose from {SCENARIOS}")
-        w = tuple(base.weights[SCENARIOS.index(v)] for v in value)
-        return replace(base, scenarios=tuple(value), weights=w)
-    mu = _range("friction", value, 0.0, MU_MAX)
-    return replace(base, scenarios=("uniform",), weights=(1.0,), mu=mu)
-
-
-def check_friction(cfg: FrictionConfig) -> FrictionConfig:
-    for s in cfg.scenarios:
-        if s not in SCENARIOS:
-            raise ValueError(f"unknown friction scenario {s!r}; choose from {SCENARIOS}")
-    if len(cfg.weights) != len(cfg.scenarios) or any(w < 0 for w in cfg.weights):
-        raise ValueError(f"friction weights {cfg.weights} must be >= 0, one per scenario")
-    if sum(cfg.weights) <= 0:
-        raise ValueError("friction weights must not all be zero")
-    _range("friction mu", cfg.mu, 0.0, MU_MAX)
-    _range("low_friction", cfg.low_mu, 0.0, MU_MAX)
-    _number("friction cell", cfg.cell, 0.05, 10.0)
-    return cfg
-
-
-#: [m] a corner's centreline radius must exceed the road's half width by this (half the
-#: track ground length), so the inside road edge is a real arc the hull can cross.
-CORNER_RADIUS_MARGIN = 1.3
-
-
-def check_corner_radius(radius: float, course: CourseConfig) -> float:
-    least = 0.5 * course.road_width + CORNER_RADIUS_MARGIN
+def check_corner_radius(radius: float, cfg: EnvConfig) -> float:
+    course = cfg.course
+    margin = corner_radius_margin(cfg.vehicle)
+    least = 0.5 * course.road_width + margin
     if course.kind == "corner" and radius < least:
         raise ValueError(
             f"corner_radius {radius!r} m is too tight for a {course.road_width} m road: "
-            f"it must be at least half the width + {CORNER_RADIUS_MARGIN} m = {least} m"
+            f"it must be at least half the width + {margin:g} m = {least:g} m"
         )
     return radius
 
 
 # ---------------------------------------------------------------- constructor kwargs
 
-#: kwarg -> what it sets; the full list is in the README and the env docstring.
-KWARGS = (
-    "course",
-    "approach_length",
-    "exit_length",
-    "road_width",
-    "corner_radius",
-    "corner_angle",
-    "corner_direction",
-    "friction",
-    "low_friction",
-    "friction_cell",
-    "max_track_speed",
-    "control_dt",
-    "initial_speed",
-    "throttle_levels",
-    "observe_friction",
-    "spin_out_side_slip",
-    "spin_out_min_speed",
-    "rollover_roll",
-    "rollover_pitch",
-    "terminate_on_loss_of_control",
-    "reward_progress",
-    "reward_lateral",
-    "reward_loss_of_control",
-    "reward_finish",
-    "preview_distances",
-    "third_gear_ratio",
-    "vehicle_params",
-)
 
+def make_config(
+    action_mode: str = "tracks", config: EnvConfig | Mapping | None = None, **kwargs: Any
+) -> EnvConfig:
+    """The checked :class:`EnvConfig` of an env of ``action_mode``.
 
-def make_config(action_mode: str = "tracks", **kwargs: Any) -> EnvConfig:
-    """Build and check an :class:`EnvConfig` from flat constructor kwargs."""
-    unknown = sorted(set(kwargs) - set(KWARGS))
-    if unknown:
-        raise ValueError(f"unknown env kwarg(s) {unknown}; valid: {list(KWARGS)}")
+    ``config``: a whole configuration (an :class:`EnvConfig`, or a mapping as
+    :func:`config_from_dict` takes, e.g. a loaded YAML file); ``kwargs`` (the table's
+    names, :data:`KWARGS`) are applied on top of it.
+    """
     if action_mode not in ACTION_MODES:
         raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
-    cfg = EnvConfig(action_mode=action_mode)
-    course, events, reward = cfg.course, cfg.events, cfg.reward
-    friction = cfg.friction
-    top: dict[str, Any] = {}
-    for k, v in kwargs.items():
-        if k == "course":
-            if v not in ("corner", "open"):
-                raise ValueError(f"course must be 'corner' or 'open', got {v!r}")
-            course = replace(course, kind=v)
-        elif k in ("approach_length", "exit_length"):
-            course = replace(course, **{k: _number(k, v, 0.0, 1e4)})
-        elif k == "road_width":
-            course = replace(course, road_width=_number(k, v, 3.0, 100.0))
-        elif k == "corner_radius":
-            course = replace(course, corner_radius=_range(k, v, 2.0, 1e4))
-        elif k == "corner_angle":
-            course = replace(course, corner_angle=_range(k, _angle(k, v, math.pi), 0.0, math.pi))
-        elif k == "corner_direction":
-            course = replace(course, corner_direction=_direction(k, v))
-        elif k == "friction":
-            friction = _friction(v, friction)
-        elif k == "low_friction":
-            friction = replace(friction, low_mu=_range(k, v, 0.0, MU_MAX))
-        elif k == "friction_cell":
-            friction = replace(friction, cell=_number(k, v, 0.05, 10.0))
-        elif k == "max_track_speed":
-            top[k] = _number(k, v, 0.1, 50.0)
-        elif k == "control_dt":
-            top[k] = _number(k, v, 1e-3, 1.0)
-        elif k == "initial_speed":
-            top[k] = _range(k, v, 0.0, 30.0)
-        elif k == "throttle_levels":
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 2 <= v <= 101:
-                raise ValueError(f"throttle_levels must be an int in 2..101, got {v!r}")
-            top[k] = int(v)
-        elif k in ("observe_friction", "terminate_on_loss_of_control"):
-            if not isinstance(v, (bool, np.bool_)):
-                raise ValueError(f"{k} must be True or False, got {v!r}")
-            if k == "observe_friction":
-                top[k] = bool(v)
-            else:
-                events = replace(events, terminate_on_loss_of_control=bool(v))
-        elif k == "spin_out_side_slip":
-            events = replace(events, **{k: _number(k, _angle(k, v, math.pi), 1e-3, math.pi)})
-        elif k in ("rollover_roll", "rollover_pitch"):
-            events = replace(events, **{k: _number(k, _angle(k, v, math.pi), 1e-3, math.pi)})
-        elif k == "spin_out_min_speed":
-            events = replace(events, **{k: _number(k, v, 0.0, 100.0)})
-        elif k.startswith("reward_"):
-            reward = replace(reward, **{k[len("reward_") :]: _number(k, v, 0.0, 1e6)})
-        elif k == "preview_distances":
-            if not isinstance(v, (list, tuple, np.ndarray)):
-                raise ValueError(f"preview_distances must be a sequence of metres, got {v!r}")
-            d = tuple(_number(k, x, 0.0, 1e3) for x in v)
-            if not d:
-                raise ValueError("preview_distances must not be empty")
-            top[k] = d
-        elif k == "third_gear_ratio":
-            gear_table(v)  # raises on a bad value
-            top[k] = v
-        elif k == "vehicle_params":
-            if not isinstance(v, VehicleParams):
-                raise ValueError(f"vehicle_params must be a VehicleParams, got {type(v).__name__}")
-            top["vehicle"] = validate(v)
-    cfg = replace(
-        cfg, course=course, friction=check_friction(friction), events=events, reward=reward, **top
-    )
-    check_corner_radius(cfg.course.corner_radius[0], cfg.course)
-    # the physics substep must divide the control interval (raises naming both)
-    from .physics import substeps_per_step
+    unknown = sorted(set(kwargs) - set(SETTINGS_BY_NAME))
+    if unknown:
+        raise ValueError(f"unknown env kwarg(s) {unknown}; valid: ['config', *{list(KWARGS)}]")
+    if config is None:
+        cfg = EnvConfig()
+    elif isinstance(config, EnvConfig):
+        cfg = config
+    elif isinstance(config, Mapping):
+        cfg = config_from_dict(config)
+    else:
+        raise ValueError(f"config must be an EnvConfig or a mapping, got {type(config).__name__}")
+    if cfg.action_mode not in (None, action_mode):
+        raise ValueError(
+            f"config.action_mode is {cfg.action_mode!r} but this env's is {action_mode!r}: "
+            f"use the other env id, or dataclasses.replace(config, action_mode=None)"
+        )
+    # group by section, so cross-field checks see all the kwargs at once
+    updates: dict[str | None, dict[str, Any]] = {}
+    for s in sorted((SETTINGS_BY_NAME[k] for k in kwargs), key=lambda s: s.attr is not None):
+        value = kwargs[s.name]
+        if s.attr is None:  # a whole section (friction): parsed on its current value
+            section = s.parser(s.name, value, getattr(cfg, s.section))
+            cfg = replace(cfg, **{s.section: section})
+        else:
+            updates.setdefault(s.section, {})[s.attr] = s.check(value)
+    top = updates.pop(None, {})
+    sections = {name: replace(getattr(cfg, name), **attrs) for name, attrs in updates.items()}
+    return replace(cfg, action_mode=action_mode, **sections, **top)
 
-    substeps_per_step(cfg.control_dt, cfg.vehicle.solver.substep)
-    return cfg
+
+def settings_markdown() -> str:
+    """The README's and the env docstring's list of constructor kwargs."""
+    rows = ["| kwarg | sets | accepts | default | meaning |", "|---|---|---|---|---|"]
+    default = EnvConfig()
+    for s in SETTINGS:
+        holder = default if s.section is None else getattr(default, s.section)
+        value = holder if s.attr is None else getattr(holder, s.attr)
+        if s.attr is None:
+            shown = "all scenarios"
+        elif isinstance(value, VehicleParams):
+            shown = "CVR(T), Tables 1-2"
+        else:
+            shown = f"`{_show(value)}`"
+        where = s.section if s.attr is None else ".".join(x for x in (s.section, s.attr) if x)
+        rows.append(f"| `{s.name}` | `{where}` | {s.parser.describe()} | {shown} | {s.doc} |")
+    return "\n".join(rows)
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, tuple):
+        return "(" + ", ".join(_show(v) for v in value) + ")"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return repr(value)
 
 
 # ---------------------------------------------------------------- reset options
-
-OPTIONS = (
-    "friction",
-    "initial_speed",
-    "gear",
-    "corner_radius",
-    "corner_angle",
-    "corner_direction",
-)
 
 
 @dataclass(frozen=True)
@@ -324,34 +666,113 @@ class EpisodeOptions:
     corner_direction: int | None = None
 
 
+def _option_friction(name: str, value: Any, cfg: EnvConfig) -> FrictionConfig | FrictionMap:
+    if isinstance(value, FrictionMap):
+        return value
+    return FrictionSpec()(name, value, cfg.friction)
+
+
+def _option_gear(name: str, value: Any, cfg: EnvConfig) -> int:
+    if cfg.action_mode != "gear":
+        raise ValueError("option 'gear' applies to the gear env (CVRT-CornerGear-v0) only")
+    return Integer(1, N_GEARS)(name, value)
+
+
+def _option_radius(name: str, value: Any, cfg: EnvConfig) -> float:
+    return check_corner_radius(SETTINGS_BY_NAME["corner_radius"].parser.scalar(name, value), cfg)
+
+
+def _option_direction(name: str, value: Any, cfg: EnvConfig) -> int | None:
+    return Direction()(name, value) or None  # "random": as configured
+
+
+def _scalar_of(setting: str) -> Callable[[str, Any, EnvConfig], Any]:
+    """An option whose bounds are those of one value of the kwarg ``setting``."""
+    scalar = SETTINGS_BY_NAME[setting].parser.scalar
+    return lambda name, value, cfg: scalar(name, value)
+
+
+#: reset option -> (parser (name, value, cfg) -> checked value, meaning)
+OPTION_TABLE: dict[str, tuple[Callable[[str, Any, EnvConfig], Any], str]] = {
+    "friction": (_option_friction, "as the kwarg, or a `FrictionMap`"),
+    "initial_speed": (_scalar_of("initial_speed"), "m/s"),
+    "gear": (_option_gear, "1..7, gear env only"),
+    "corner_radius": (_option_radius, "m"),
+    "corner_angle": (_scalar_of("corner_angle"), "rad"),
+    "corner_direction": (_option_direction, "`'left'` / `'right'`"),
+}
+OPTIONS = tuple(OPTION_TABLE)
+
+
 def parse_options(options: dict | None, cfg: EnvConfig) -> EpisodeOptions:
     """Check ``reset(options=...)``; unknown keys and impossible values raise."""
     if options is None:
         return EpisodeOptions()
     if not isinstance(options, dict):
         raise ValueError(f"options must be a dict, got {type(options).__name__}")
-    unknown = sorted(set(options) - set(OPTIONS))
+    unknown = sorted(set(options) - set(OPTION_TABLE))
     if unknown:
         raise ValueError(f"unknown reset option(s) {unknown}; valid: {list(OPTIONS)}")
-    out: dict[str, Any] = {}
-    for k, v in options.items():
-        if k == "friction":
-            out[k] = v if isinstance(v, FrictionMap) else _friction(v, cfg.friction)
-        elif k == "initial_speed":
-            out[k] = _number(k, v, 0.0, 30.0)
-        elif k == "gear":
-            if cfg.action_mode != "gear":
-                raise ValueError("option 'gear' applies to the gear env (CVRT-CornerGear-v0) only")
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not 1 <= v <= 7:
-                raise ValueError(f"gear must be an int 1..7, got {v!r}")
-            out[k] = int(v)
-        elif k == "corner_radius":
-            out[k] = check_corner_radius(_number(k, v, 2.0, 1e4), cfg.course)
-        elif k == "corner_angle":
-            out[k] = _number(k, _angle(k, v, math.pi), 0.0, math.pi)
-        elif k == "corner_direction":
-            d = _direction(k, v)
-            if d == 0:
-                d = None
-            out[k] = d
-    return EpisodeOptions(**out)
+    return EpisodeOptions(**{k: OPTION_TABLE[k][0](k, v, cfg) for k, v in options.items()})
+
+
+# ---------------------------------------------------------------- YAML round trip
+
+
+def _plain(value: Any) -> Any:
+    """``value`` as YAML-safe plain data: NamedTuples and dataclasses become dicts."""
+    if hasattr(value, "_asdict"):
+        return {k: _plain(v) for k, v in value._asdict().items()}
+    if hasattr(value, "__dataclass_fields__"):
+        return {f.name: _plain(getattr(value, f.name)) for f in fields(value)}
+    if isinstance(value, (tuple, list)):
+        return [_plain(v) for v in value]
+    if isinstance(value, (np.floating, np.integer, np.bool_)):
+        return value.item()
+    return value
+
+
+def config_to_dict(cfg: EnvConfig) -> dict:
+    """Plain nested data (dicts, lists, numbers, strings) that :func:`config_from_dict`
+    turns back into an equal :class:`EnvConfig`."""
+    return _plain(cfg)
+
+
+def _rebuild(default: Any, data: Any, where: str) -> Any:
+    """``data`` shaped like ``default`` (a NamedTuple, dataclass or leaf)."""
+    kind = type(default)
+    if hasattr(default, "_asdict") or hasattr(default, "__dataclass_fields__"):
+        if not isinstance(data, Mapping):
+            raise ValueError(f"{where} must be a mapping, got {data!r}")
+        names = default._fields if hasattr(default, "_asdict") else [f.name for f in fields(kind)]
+        unknown = sorted(set(data) - set(names))
+        if unknown:
+            raise ValueError(f"unknown field(s) {unknown} in {where}; valid: {list(names)}")
+        parts = {k: _rebuild(getattr(default, k), data[k], f"{where}.{k}") for k in data}
+        return (
+            default._replace(**parts) if hasattr(default, "_asdict") else replace(default, **parts)
+        )
+    if isinstance(default, tuple) and isinstance(data, list):
+        return tuple(data)
+    return data
+
+
+def config_from_dict(data: Mapping) -> EnvConfig:
+    """An :class:`EnvConfig` (checked) from :func:`config_to_dict`'s form; missing
+    fields keep their defaults, unknown ones raise."""
+    return _rebuild(EnvConfig(), dict(data), "config")
+
+
+def to_yaml(cfg: EnvConfig) -> str:
+    import yaml
+
+    return yaml.safe_dump(config_to_dict(cfg), sort_keys=False)
+
+
+def from_yaml(text: str) -> EnvConfig:
+    import yaml
+
+    data = yaml.safe_load(text)
+    if not isinstance(data, Mapping):
+        raise ValueError(f"a config YAML must hold a mapping, got {type(data).__name__}")
+    return config_from_dict(data)
