@@ -1,0 +1,103 @@
+"""The gear driver (``CVRT-CornerGear-v0``): what a CVR(T) driver does with a gear lever,
+a fixed-ratio steer and a throttle.
+
+- **Gear**: the lowest gear whose top speed reaches the demanded pace, shifted down
+  when the corner ahead is tighter than the gear's turning circle ([P] Table 1's
+  measured turn radius) would allow.
+- **Throttle**: the planned speed (the path driver's plan, from the curvature preview
+  and an assumed friction) as a fraction of the gear's top speed, lifted for the
+  corner, with a lead on the speed error for the transmission lag.
+- **Steer**: the fixed steer of the gear (left, none, right) engaged and released with
+  hysteresis on the curvature still missing: the pure-pursuit demand less the
+  curvature the hull is now turning on (r/u). Engaged when that exceeds ``engage``
+  times the gear's turning curvature, held until it falls below ``-release`` times
+  it (the turn has overtaken the demand).
+  The engaged steer is read from the observation, so the driver keeps no state.
+
+Parameters (``gear:name=value,...``): ``assumed_friction``, ``margin``, ``brake``,
+``lag``, ``lookahead``, ``min_lookahead`` as the path driver's; ``engage``, ``release``
+[-]; ``speed_gain`` [-]; ``radius_margin`` [-]: a gear is kept only for corners at
+least this many times its turn radius.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tracked_env.physics import gear_table
+
+from .base import Driver
+from .planning import G, planned_speed, pursuit_curvature
+
+STEER_LEFT, STEER_NONE, STEER_RIGHT = 0, 1, 2  # the action's steer indices
+
+
+class GearDriver(Driver):
+    name = "gear"
+    action_mode = "gear"
+
+    @classmethod
+    def defaults(cls) -> dict:
+        return {
+            "assumed_friction": 0.5,
+            "margin": 0.8,
+            "brake": 0.5,
+            "lag": 1.0,
+            "lookahead": 1.2,
+            "min_lookahead": 4.0,
+            "engage": 0.3,
+            "release": 0.1,
+            "speed_gain": 1.0,
+            "radius_margin": 1.0,
+        }
+
+    def __init__(self, env, **params):
+        super().__init__(env, **params)
+        p = self.params
+        if not (p["engage"] > 0 and p["release"] >= 0):
+            raise ValueError(f"gear driver: need engage > 0 and release >= 0, got {p}")
+        gears = gear_table(self.cfg.third_gear_ratio)
+        self.top = np.array([g.max_speed for g in gears])
+        self.turn_curvature = 1.0 / np.array([g.turn_radius for g in gears])
+        self.levels = self.cfg.throttle_levels
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        p, o = self.params, self.obs
+        n = obs.shape[0]
+        u = o(obs, "u")
+        mu_g = p["assumed_friction"] * G
+        pace = o(obs, "target_speed")
+        kappa_ahead = o.curvature(obs)
+        v = planned_speed(
+            kappa_ahead, o.preview, u, pace, p["margin"] * mu_g, p["brake"] * mu_g, p["lag"]
+        )
+        # gear: top speed reaches the pace; turning circle fits the tightest corner ahead
+        by_pace = np.searchsorted(self.top, pace)  # first gear with top >= pace
+        by_pace = np.minimum(by_pace, self.top.size - 1)
+        tightest = np.abs(kappa_ahead).max(axis=1)
+        fits = self.turn_curvature[None, :] >= p["radius_margin"] * tightest[:, None]
+        highest_fit = np.where(
+            fits.any(axis=1), fits.shape[1] - 1 - np.argmax(fits[:, ::-1], axis=1), 0
+        )
+        gear = np.minimum(by_pace, highest_fit)  # index 0..6
+        # throttle: planned speed, with a lead on the speed error
+        want = np.maximum(0.0, v + p["speed_gain"] * (v - u))
+        level = np.clip(np.rint(want / self.top[gear] * (self.levels - 1)), 0, self.levels - 1)
+        # steer with hysteresis on the curvature demand
+        lookahead = np.maximum(p["min_lookahead"], p["lookahead"] * np.abs(u))
+        demand = pursuit_curvature(
+            kappa_ahead[:, 0], o(obs, "lateral_error"), o(obs, "heading_error"), lookahead
+        )
+        # judged on the curvature still missing (demand less the curvature now being
+        # driven, r/u), since an engaged steer keeps turning the hull through the lag
+        k_gear = self.turn_curvature[gear]
+        missing = demand - o(obs, "yaw_rate") / np.maximum(np.abs(u), 1.0)
+        engaged = np.rint(o(obs, "steer"))  # +1 left, 0, -1 right
+        steer = np.full(n, STEER_NONE)
+        steer[missing > p["engage"] * k_gear] = STEER_LEFT
+        steer[missing < -p["engage"] * k_gear] = STEER_RIGHT
+        hold_left = (engaged > 0) & (missing > -p["release"] * k_gear)
+        hold_right = (engaged < 0) & (missing < p["release"] * k_gear)
+        steer[hold_left & (steer == STEER_NONE)] = STEER_LEFT
+        steer[hold_right & (steer == STEER_NONE)] = STEER_RIGHT
+        return np.stack([gear, steer, level], axis=1).astype(np.int64)

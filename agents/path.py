@@ -1,0 +1,81 @@
+"""The path driver (``CVRT-Corner-v0``): a speed plan from the curvature preview and an
+*assumed* friction, pure-pursuit steering mapped to a belt-speed difference, and lead
+compensation for the 1 s transmission lag.
+
+Parameters (``path:name=value,...``):
+
+- ``assumed_friction`` [-]: the friction the driver believes it has (0.5: a middling
+  road; lower is cautious, higher over-confident);
+- ``margin`` [-]: the share of that friction it uses in a corner;
+- ``brake`` [-]: the share of it it plans to brake with before a corner;
+- ``lag`` [s]: the delay it allows before a speed change takes effect (the
+  transmission's 1 s time constant);
+- ``lookahead`` [s]: pure-pursuit lookahead time (at least ``min_lookahead`` metres);
+- ``yaw_gain`` [-]: belt-difference feedback on the yaw-rate error, per unit of the
+  kinematic difference ``B r``;
+- ``speed_gain`` [-]: the belts' mean is the planned speed plus this times its error;
+- ``slip_limit`` [rad], ``slip_gain`` [1/s]: beyond this side slip the driver
+  counter-steers, asking for ``slip_gain`` rad/s of yaw rate per radian of excess;
+- ``lead`` [-]: each belt is commanded ``target + lead (target - belt)``, so the
+  transmission lag closes about ``1 + lead`` times faster.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .base import Driver
+from .planning import G, planned_speed, pursuit_curvature
+
+
+class PathDriver(Driver):
+    name = "path"
+    action_mode = "tracks"
+
+    @classmethod
+    def defaults(cls) -> dict:
+        return {
+            "assumed_friction": 0.5,
+            "margin": 0.8,
+            "brake": 0.5,
+            "lag": 1.0,
+            "lookahead": 1.2,
+            "min_lookahead": 4.0,
+            "yaw_gain": 1.0,
+            "lead": 2.0,
+            "speed_gain": 1.0,
+            "slip_limit": 0.05,
+            "slip_gain": 3.0,
+        }
+
+    def __init__(self, env, **params):
+        super().__init__(env, **params)
+        p = self.params
+        if not 0 < p["assumed_friction"] <= 2 or not 0 < p["margin"] <= 1.5:
+            raise ValueError(f"path driver: assumed_friction and margin must be > 0, got {p}")
+        self.track_width = self.cfg.vehicle.suspension.track_width  # B [m]
+        self.max_speed = self.cfg.max_track_speed
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        p, o = self.params, self.obs
+        u, r = o(obs, "u"), o(obs, "yaw_rate")
+        mu_g = p["assumed_friction"] * G
+        pace = o(obs, "target_speed")
+        v = planned_speed(
+            o.curvature(obs), o.preview, u, pace, p["margin"] * mu_g, p["brake"] * mu_g, p["lag"]
+        )
+        lookahead = np.maximum(p["min_lookahead"], p["lookahead"] * np.abs(u))
+        kappa = pursuit_curvature(
+            o.curvature(obs)[:, 0], o(obs, "lateral_error"), o(obs, "heading_error"), lookahead
+        )
+        r_des = np.maximum(u, 0.0) * kappa
+        # counter-steer a slide: beyond the slip limit, yaw away from the spin
+        beta = o(obs, "side_slip")
+        lim = p["slip_limit"]
+        r_des = r_des + p["slip_gain"] * (beta - np.clip(beta, -lim, lim))
+        diff = self.track_width * (r_des + p["yaw_gain"] * (r_des - r))  # right - left
+        mean = v + p["speed_gain"] * (v - u)  # the hull can outrun the belts' mean
+        target = np.stack([mean - 0.5 * diff, mean + 0.5 * diff], axis=1)
+        belts = np.stack([o(obs, "track_speed_left"), o(obs, "track_speed_right")], axis=1)
+        command = target + p["lead"] * (target - belts)
+        return np.clip(command / self.max_speed, -1.0, 1.0).astype(np.float32)

@@ -1,0 +1,55 @@
+"""The classical drivers' shared judgement: how fast to go given the curvature ahead,
+and which way to steer to follow the centreline. Vectorised over a batch.
+
+Speed (a point-mass friction-circle plan): a corner of curvature kappa can be taken at
+``v_c = sqrt(a_lat / |kappa|)`` with ``a_lat = margin * mu_assumed * g``; to reach
+``v_c`` at distance ``d`` braking at ``a_brake`` the driver may go
+``sqrt(v_c^2 + 2 a_brake (d - v t_lag))`` now, where ``v t_lag`` is the distance
+covered before a command passes the transmission lag. The plan is the least of these
+over the preview, never above the demanded pace.
+
+Steering (pure pursuit on the centreline): to come back onto the centreline at a
+lookahead ``L`` the path curvature needed is ``kappa_ref - 2 (e + L sin(psi_e)) / L^2``,
+with ``e`` the lateral error (left +) and ``psi_e`` the heading error; the yaw rate to
+ask for is ``u`` times it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+G = 9.81  # [m/s^2]
+
+
+def planned_speed(
+    curvature: np.ndarray,
+    distances: np.ndarray,
+    speed: np.ndarray,
+    pace: np.ndarray,
+    a_lat: float,
+    a_brake: float,
+    t_lag: float,
+) -> np.ndarray:
+    """(N,) [m/s] the speed to hold now.
+
+    Args:
+        curvature: (N, K) [1/m] curvature at ``distances`` ahead.
+        distances: (K,) [m].
+        speed: (N,) [m/s] current forward speed.
+        pace: (N,) [m/s] the demanded speed, an upper bound.
+        a_lat, a_brake: [m/s^2] lateral acceleration allowed in the corner, and the
+            deceleration planned before it.
+        t_lag: [s] delay before a speed command takes effect.
+    """
+    k = np.abs(curvature)
+    v_corner = np.sqrt(a_lat / np.maximum(k, 1e-9))  # (N, K); huge on the straight
+    room = np.maximum(0.0, distances[None, :] - np.maximum(speed, 0.0)[:, None] * t_lag)
+    allowed = np.sqrt(v_corner**2 + 2.0 * a_brake * room)
+    return np.minimum(pace, allowed.min(axis=1))
+
+
+def pursuit_curvature(
+    kappa_ref: np.ndarray, lateral_error: np.ndarray, heading_error: np.ndarray, lookahead
+) -> np.ndarray:
+    """(N,) [1/m] the path curvature that steers back onto the centreline."""
+    return kappa_ref - 2.0 * (lateral_error + lookahead * np.sin(heading_error)) / lookahead**2
