@@ -1,18 +1,21 @@
 """Run a driver over seeded episodes and count how they end.
 
-Episode ``k`` is reset with seed ``seed + k``: the same episode a user gets from
-``gymnasium.make(env_id, **env_kwargs).reset(seed=seed + k)``. Episodes run in
-batches on the native vector env; each slot's first episode is counted, so short
-(crashing) episodes are not over-counted.
+Each episode is reset with its own seed and options: the same episode a user gets
+from ``gymnasium.make(env_id, **env_kwargs).reset(seed=seed, options=options)``. They
+run on the native vector env, each slot refilled with the next episode as one ends,
+so short (crashing) episodes are not over-counted and nothing depends on how many
+run at once.
 """
 
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.vector import AutoresetMode
 
 from tracked_env.events import LOC_KINDS
 
@@ -32,65 +35,110 @@ class EpisodeOutcome:
     peak_roll: float  # [rad]
 
 
+def run_jobs(
+    driver_spec,
+    env_id: str,
+    jobs: list[tuple[int, dict | None]],
+    env_kwargs: dict | None = None,
+    slots: int = 256,
+    on_outcome: Callable[[int, EpisodeOutcome], None] | None = None,
+) -> list[EpisodeOutcome]:
+    """Run episodes ``jobs[j] = (seed, reset options)`` and return their outcomes in
+    job order; ``on_outcome(j, outcome)`` is called as each ends.
+
+    The native vector env runs ``slots`` episodes at once with autoreset disabled: a
+    slot whose episode ends is reset with the next job's own seed and options, so
+    each outcome depends on its job alone, never on the batch or the order.
+    """
+    from . import load_driver
+
+    if not jobs:
+        return []
+    n = max(1, min(slots, len(jobs)))
+    venv = gym.make_vec(
+        env_id,
+        num_envs=n,
+        vectorization_mode="vector_entry_point",
+        autoreset_mode=AutoresetMode.DISABLED,
+        **dict(env_kwargs or {}),
+    )
+    env = venv.unwrapped if hasattr(venv, "unwrapped") else venv
+    driver = driver_spec if hasattr(driver_spec, "predict") else load_driver(driver_spec, env)
+    outcomes: list[EpisodeOutcome | None] = [None] * len(jobs)
+    job = np.full(n, -1)  # the job each slot runs, -1: idle
+    first_loss = np.full(n, None, dtype=object)
+    peak_beta = np.zeros(n)
+    peak_roll = np.zeros(n)
+    next_job = 0
+
+    def start(mask: np.ndarray, obs_info=None):
+        nonlocal next_job
+        idx = np.flatnonzero(mask)
+        seeds: list[int | None] = [None] * n
+        options: list[dict | None] = [None] * n
+        use = np.zeros(n, dtype=bool)
+        for i in idx:
+            if next_job < len(jobs):
+                job[i] = next_job
+                seeds[i], options[i] = jobs[next_job]
+                use[i] = True
+                next_job += 1
+            else:
+                job[i] = -1
+        if not use.any():
+            return obs_info
+        obs, info = env.reset_each(seeds, options, mask=use)
+        first_loss[use] = None
+        peak_beta[use] = np.abs(info["side_slip"][use])
+        peak_roll[use] = np.abs(info["roll"][use])
+        return obs, info
+
+    obs, _ = start(np.ones(n, dtype=bool))
+    while (job >= 0).any():
+        action, _ = driver.predict(obs, deterministic=True)
+        obs, _, term, trunc, info = env.step(action)
+        live = job >= 0
+        peak_beta[live] = np.maximum(peak_beta[live], np.abs(info["side_slip"][live]))
+        peak_roll[live] = np.maximum(peak_roll[live], np.abs(info["roll"][live]))
+        loc = info["loss_of_control"]
+        new_loss = live & (first_loss == None) & (loc != None)  # noqa: E711
+        first_loss[new_loss] = loc[new_loss]
+        ended = (term | trunc) & live
+        for i in np.flatnonzero(ended):
+            t, s = float(info["sim_time"][i]), float(info["progress"][i])
+            j = int(job[i])
+            outcomes[j] = EpisodeOutcome(
+                seed=int(jobs[j][0]),
+                loss_of_control=first_loss[i],
+                success=bool(info["is_success"][i]),
+                truncated=bool(trunc[i] and not term[i]),
+                time_s=t,
+                progress_m=s,
+                mean_speed=s / t if t > 0 else 0.0,
+                peak_side_slip=float(peak_beta[i]),
+                peak_roll=float(peak_roll[i]),
+            )
+            if on_outcome is not None:
+                on_outcome(j, outcomes[j])
+        if ended.any():
+            obs = obs.copy()
+            started = start(ended)
+            if started is not None:
+                obs[ended] = started[0][ended]
+    venv.close()
+    return outcomes  # type: ignore[return-value]
+
+
 def run_episodes(
     driver_spec,
     env_id: str,
     seeds: list[int],
     env_kwargs: dict | None = None,
-    batch: int = 64,
+    slots: int = 256,
     options: dict | None = None,
 ) -> list[EpisodeOutcome]:
-    """One :class:`EpisodeOutcome` per seed, in order."""
-    from . import load_driver
-
-    env_kwargs = dict(env_kwargs or {})
-    out: list[EpisodeOutcome] = []
-    for start in range(0, len(seeds), batch):
-        chunk = list(seeds[start : start + batch])
-        n = len(chunk)
-        venv = gym.make_vec(
-            env_id, num_envs=n, vectorization_mode="vector_entry_point", **env_kwargs
-        )
-        driver = driver_spec if hasattr(driver_spec, "predict") else load_driver(driver_spec, venv)
-        obs, info = venv.reset(seed=chunk, options=options)
-        first_loss = np.full(n, None, dtype=object)
-        peak_beta = np.abs(info["side_slip"]).copy()
-        peak_roll = np.abs(info["roll"]).copy()
-        done = np.zeros(n, dtype=bool)
-        rows: list[EpisodeOutcome | None] = [None] * n
-        episode_start = np.ones(n, dtype=bool)
-        while not done.all():
-            action, _ = driver.predict(obs, episode_start=episode_start, deterministic=True)
-            episode_start[:] = False
-            obs, _, term, trunc, info = venv.step(action)
-            ended = term | trunc
-            step_info = info.get("final_info", info) if ended.any() else info
-            src = {k: np.where(ended, step_info[k], info[k]) for k in ("side_slip", "roll")}
-            live = ~done
-            peak_beta[live] = np.maximum(peak_beta[live], np.abs(src["side_slip"][live]))
-            peak_roll[live] = np.maximum(peak_roll[live], np.abs(src["roll"][live]))
-            loc = np.where(ended, step_info["loss_of_control"], info["loss_of_control"])
-            new_loss = live & (first_loss == None) & (loc != None)  # noqa: E711
-            first_loss[new_loss] = loc[new_loss]
-            for i in np.flatnonzero(ended & live):
-                fi = step_info
-                t = float(fi["sim_time"][i])
-                s = float(fi["progress"][i])
-                rows[i] = EpisodeOutcome(
-                    seed=chunk[i],
-                    loss_of_control=first_loss[i],
-                    success=bool(fi["is_success"][i]),
-                    truncated=bool(trunc[i] and not term[i]),
-                    time_s=t,
-                    progress_m=s,
-                    mean_speed=s / t if t > 0 else 0.0,
-                    peak_side_slip=float(peak_beta[i]),
-                    peak_roll=float(peak_roll[i]),
-                )
-            done |= ended
-        venv.close()
-        out.extend(rows)  # type: ignore[arg-type]
-    return out
+    """One :class:`EpisodeOutcome` per seed, in order (all with the same options)."""
+    return run_jobs(driver_spec, env_id, [(s, options) for s in seeds], env_kwargs, slots)
 
 
 def summarise(outcomes: list[EpisodeOutcome]) -> dict:
@@ -122,10 +170,10 @@ def evaluate(
     episodes: int,
     seed: int = 0,
     env_kwargs: dict | None = None,
-    batch: int = 64,
+    slots: int = 256,
 ) -> dict:
     """:func:`summarise` of ``episodes`` seeded episodes (seeds ``seed .. seed+episodes-1``)."""
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
     seeds = [seed + k for k in range(episodes)]
-    return summarise(run_episodes(driver_spec, env_id, seeds, env_kwargs, batch))
+    return summarise(run_episodes(driver_spec, env_id, seeds, env_kwargs, slots))

@@ -1,0 +1,63 @@
+"""Re-run a few loss-of-control episodes one by one through ``gymnasium.make`` to draw
+their paths (the sweep itself keeps no trajectories)."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+from agents import load_driver
+from tracked_env import course as C
+
+from .conditions import Condition, episode_seed
+
+
+def loss_episodes(results, conditions, envs, env_kwargs, configs, seed, limit) -> list[dict]:
+    """Up to ``limit`` loss-of-control episodes, spread over drivers and kinds."""
+    picks: list[tuple[str, Condition, int, str]] = []
+    seen_kinds: set[tuple[str, str]] = set()
+    for (driver, key), outcomes in results.items():
+        cond = next(c for c in conditions if c.key == key)
+        for k, o in enumerate(outcomes):
+            if o.loss_of_control and (driver, o.loss_of_control) not in seen_kinds:
+                seen_kinds.add((driver, o.loss_of_control))
+                picks.append((driver, cond, k, o.loss_of_control))
+    picks = picks[:limit]
+    episodes = []
+    for driver, cond, k, kind in picks:
+        env = gym.make(envs[driver], **env_kwargs)
+        cfg = configs[driver]
+        drv = load_driver(driver, env.unwrapped)
+        obs, info = env.reset(seed=episode_seed(seed, cond, k), options=cond.options(cfg))
+        path = [(info["x"], info["y"])]
+        while True:
+            action, _ = drv.predict(obs)
+            obs, _, term, trunc, info = env.step(action)
+            path.append((info["x"], info["y"]))
+            if term or trunc or info["loss_of_control"]:
+                break
+        ep = env.unwrapped.episode["course"]
+        row = C.make_course(
+            cfg.course.approach_length,
+            ep.get("corner_radius", 1.0),
+            ep.get("corner_angle", 0.0),
+            1 if ep.get("corner_direction", "left") == "left" else -1,
+            cfg.course.exit_length,
+            cfg.course.road_width,
+        )
+        env.close()
+        episodes.append(
+            {
+                "driver": driver,
+                "kind": info["loss_of_control"] or kind,
+                "condition": cond.key.replace(",", ", "),
+                "centreline": C.centreline(row, step=0.5),
+                "half_width": 0.5 * cfg.course.road_width,
+                "path": np.array(path),
+                "seed": episode_seed(seed, cond, k),
+            }
+        )
+    return episodes
+
+
+__all__ = ["loss_episodes"]
