@@ -70,6 +70,15 @@ def test_json_schema(run):
         assert _is_number(case["damping_ratio"])
         assert isinstance(case["time_response"]["oscillatory"], bool)
 
+    # every conclusion as a value, with its rule and the sentence printed for it
+    assert {"fig6_oversteer_reproduced", "fig10_pitch_damping_falls_with_speed"} <= set(
+        data["verdicts"]
+    )
+    for name, v in data["verdicts"].items():
+        assert v["holds"] in (True, False, None), name
+        assert isinstance(v["rule"], str) and isinstance(v["text"], str), name
+    assert data["notes"][-1] == f"{v['text']} [{v['rule']}]"
+
 
 def test_signs_follow_iso_8855(run):
     """A left turn: negative side slip, positive roll (the paper's roll is minus ours)."""
@@ -82,5 +91,5 @@ def test_signs_follow_iso_8855(run):
 def test_command_line_prints_the_table(tmp_path, capsys):
     assert paper.main(["--out", str(tmp_path), "--duration", "6", "--no-progress"]) == 0
     printed = capsys.readouterr().out
-    assert "initial slope" in printed and "Paper" in printed
+    assert "initial slope" in printed and "Paper" in printed and "Verdict" in printed
     assert (tmp_path / "paper.json").is_file()

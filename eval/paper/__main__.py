@@ -1,0 +1,5 @@
+"""``python -m eval.paper``."""
+
+from .cli import main
+
+raise SystemExit(main())
