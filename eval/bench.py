@@ -8,14 +8,17 @@
 third-gear turns on uniform mu 0.84, the vehicles of a batch spread over 1-6 m/s.
 It reports milliseconds per simulated second and the real-time factor for one vehicle
 and for batches, vehicle-seconds per wall second, and the serial against the parallel
-batch kernel at N = 64 (called directly). The JIT is warmed up first; the cases take
-turns repeat by repeat and each figure is the best of its repeats (the median is
-reported beside it). Other processes' CPU use during the run is measured and warned of.
+batch kernel at N = 64 (``VehicleBatch(parallel=False / True)``). The JIT is warmed
+up first; the cases take turns repeat by repeat and each figure is the best of its
+repeats (the median is reported beside it). Other processes' CPU use during the run
+is measured and warned of.
 
 ``env``: env steps per second as a user's loop sees them (actions from the seeded
 action space, drawn beforehand; autoreset/reset included) for the single envs
 through ``gymnasium.make``, the native vector env at N = 1, 16, 64, 256, and the SB3
-adapter at N = 64; Gymnasium's ``Pendulum-v1`` (and MuJoCo's ``HalfCheetah-v5`` when
+adapter at N = 64; beside them the physics step alone at N = 256 (``VehicleBatch.step``
+under random third-gear commands, no task work) and the vector env's cost over it, in
+the same run. Gymnasium's ``Pendulum-v1`` (and MuJoCo's ``HalfCheetah-v5`` when
 installed) are timed in the same run as reference points.
 
 A new benchmark is a function ``run(args) -> dict``, a ``render(dict) -> str`` and an
@@ -43,11 +46,11 @@ from tracked_env.physics import (
     VehicleBatch,
     VehicleParams,
     differential_speeds,
-    gear_table,
     settled_state,
 )
-from tracked_env.physics.kernel import advance_batch_parallel, advance_batch_serial
 from tracked_env.physics.simulator import PARALLEL_MIN_BATCH
+
+from .gears import gear
 
 CONTROL_DT = 0.1  # [s] the envs' control interval
 MU = 0.84  # [-] uniform friction
@@ -67,53 +70,44 @@ QUICK = {"duration": 0.5, "repeats": 1}  # --quick: a smoke run, not a measureme
 BUSY_CORES = 0.2
 
 
-def _turning_batch(n: int, params: VehicleParams) -> tuple[VehicleBatch, np.ndarray, np.ndarray]:
-    """A batch of ``n`` vehicles, their straight-running start states (n, NX) and the
-    third-gear left-turn belt commands (n, 2) [m/s] that the benchmark holds."""
+class Timer(NamedTuple):
+    """``run(steps) -> wall [s]`` of ``steps`` control steps, and the batch kernel used."""
+
+    run: Callable[[int], float]
+    parallel: bool | None  # None: not a VehicleBatch of its own
+
+
+def _through_batch(
+    n: int, params: VehicleParams, parallel: bool | None = None, random: bool = False
+) -> Timer:
+    """``n`` vehicles stepped by :meth:`VehicleBatch.step` from straight running at
+    speeds over :data:`SPEED_RANGE` (:data:`SINGLE_SPEED` for one), holding third-gear
+    left turns, or with ``random`` a fresh random third-gear command each step (mean
+    speed over the range, steer left, none or right; drawn before the clock starts).
+    ``parallel`` as :class:`VehicleBatch`: None lets the batch choose by size."""
     speeds = np.array([SINGLE_SPEED]) if n == 1 else np.linspace(*SPEED_RANGE, n)
-    ratio = gear_table()[2].steer_ratio
-    batch = VehicleBatch(n, params, FrictionMap.uniform(MU), control_dt=CONTROL_DT)
+    ratio = gear(3).steer_ratio
+    batch = VehicleBatch(n, params, FrictionMap.uniform(MU), CONTROL_DT, parallel=parallel)
     starts = np.array([settled_state(float(v), params=params) for v in speeds])
-    commands = np.array([differential_speeds(float(v), ratio, +1) for v in speeds])
-    return batch, starts, commands
+    turn = np.column_stack(differential_speeds(speeds, ratio, np.ones(n)))
 
-
-def _restart(batch: VehicleBatch, starts: np.ndarray) -> None:
-    for i, s in enumerate(starts):
-        batch.reset(i, s)
-
-
-def _through_batch(n: int, params: VehicleParams) -> Callable[[int], float]:
-    """A timer: ``steps`` control steps of ``n`` vehicles via VehicleBatch.step -> wall [s]."""
-    batch, starts, commands = _turning_batch(n, params)
+    def commands(steps: int) -> np.ndarray:
+        if not random:
+            return np.broadcast_to(turn, (steps, n, 2))
+        rng = np.random.default_rng(0)
+        mean = rng.uniform(*SPEED_RANGE, (steps, n))
+        return np.stack(differential_speeds(mean, ratio, rng.integers(-1, 2, (steps, n))), -1)
 
     def run(steps: int) -> float:
-        _restart(batch, starts)
+        for i, s in enumerate(starts):
+            batch.reset(i, s)
+        cmds = commands(steps)
         t0 = time.perf_counter()
-        for _ in range(steps):
-            batch.step(commands)
+        for c in cmds:
+            batch.step(c)
         return time.perf_counter() - t0
 
-    return run
-
-
-def _direct_kernel(n: int, params: VehicleParams, kernel: Callable) -> Callable[[int], float]:
-    """A timer: ``steps`` calls of a batch ``kernel`` itself on ``n`` vehicles -> wall [s]."""
-    batch, starts, commands = _turning_batch(n, params)
-    hull, susp, track, solver = batch.params
-
-    def run(steps: int) -> float:
-        states = starts.copy()
-        outputs = np.zeros_like(batch.outputs)
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            kernel(
-                states, commands, batch.n_sub, hull, susp, track, solver,
-                batch.grids, batch.metas, batch.map_index, outputs,
-            )  # fmt: skip
-        return time.perf_counter() - t0
-
-    return run
+    return Timer(run, batch.parallel)
 
 
 def time_round_robin(
@@ -141,11 +135,11 @@ def time_round_robin(
     return walls
 
 
-def _entry(n: int, sim: float, walls: list[float]) -> dict:
+def _entry(n: int, sim: float, walls: list[float], parallel: bool) -> dict:
     best = min(walls)
     return {
         "n": n,
-        "kernel": "parallel" if n >= PARALLEL_MIN_BATCH else "serial",
+        "kernel": "parallel" if parallel else "serial",
         "simulated_s": sim,
         "wall_s_best": best,
         "wall_s_median": statistics.median(walls),
@@ -195,12 +189,12 @@ def bench_physics(
     """Kernel speed for one vehicle and each of ``batch_sizes``; see the module docstring."""
     sizes = [1, *batch_sizes]
     timers = {f"N={n}": _through_batch(n, params) for n in sizes}
-    timers["serial"] = _direct_kernel(SERIAL_PARALLEL_N, params, advance_batch_serial)
-    timers["parallel"] = _direct_kernel(SERIAL_PARALLEL_N, params, advance_batch_parallel)
+    timers["serial"] = _through_batch(SERIAL_PARALLEL_N, params, parallel=False)
+    timers["parallel"] = _through_batch(SERIAL_PARALLEL_N, params, parallel=True)
     with _OtherLoad() as other:
-        walls = time_round_robin(timers, duration, repeats, progress)
+        walls = time_round_robin({k: t.run for k, t in timers.items()}, duration, repeats, progress)
     sim = max(1, int(round(duration / CONTROL_DT))) * CONTROL_DT
-    runs = {n: _entry(n, sim, walls[f"N={n}"]) for n in sizes}
+    runs = {n: _entry(n, sim, walls[f"N={n}"], timers[f"N={n}"].parallel) for n in sizes}
     ser, par = walls["serial"], walls["parallel"]
     sp = {
         "n": SERIAL_PARALLEL_N,
@@ -263,6 +257,10 @@ def _busy_warning(r: dict) -> list[str]:
     ]
 
 
+def _verdict(t: dict) -> str:
+    return "n/a" if t["met"] is None else ("met" if t["met"] else "MISSED")
+
+
 def render_physics(r: dict) -> str:
     """The physics benchmark as a plain-text table."""
     head = ("vehicles", "kernel", "ms / sim-s", "real-time x", "vehicle-s / wall-s", "median/best")
@@ -282,10 +280,6 @@ def render_physics(r: dict) -> str:
     sp = r["serial_vs_parallel"]
     t1 = r["targets"]["single_real_time_factor"]
     t2 = r["targets"][f"batch{TARGET_BATCH_N}_vehicle_s_per_wall_s"]
-
-    def verdict(t: dict) -> str:
-        return "n/a" if t["met"] is None else ("met" if t["met"] else "MISSED")
-
     lines = [
         f"physics kernel: substep {r['substep_s']} s, control_dt {r['control_dt_s']} s, "
         f"{r['duration_s']:g} s simulated per repeat, best of {r['repeats']}",
@@ -304,9 +298,9 @@ def render_physics(r: dict) -> str:
         f"speed-up {sp['speedup']:.2f}x on {r['numba_threads']} threads "
         f"(median of repeats {sp['speedup_median']:.2f}x)",
         f"target: one vehicle >= {t1['target']:,.0f}x real time: "
-        f"{t1['value']:,.0f}x  {verdict(t1)}",
+        f"{t1['value']:,.0f}x  {_verdict(t1)}",
         f"target: batch of {TARGET_BATCH_N} >= {t2['target']:,.0f} vehicle-s per wall s: "
-        + ("not run" if t2["value"] is None else f"{t2['value']:,.0f}  {verdict(t2)}"),
+        + ("not run" if t2["value"] is None else f"{t2['value']:,.0f}  {_verdict(t2)}"),
     ]
     return "\n".join(lines)
 
@@ -321,6 +315,8 @@ REFERENCE_IDS = ("Pendulum-v1", "HalfCheetah-v5")
 TARGET_SINGLE_SPS = 5000.0
 TARGET_VECTOR_N = 64
 TARGET_VECTOR_SPS = 50000.0
+#: [-] a native vector step at most this many times the physics step alone, same N
+TARGET_VECTOR_OVER_PHYSICS = 1.3
 ENV_FULL = {"steps": 2000, "repeats": 5}
 ENV_QUICK = {"steps": 20, "repeats": 1}
 
@@ -401,6 +397,9 @@ def bench_env(
         info[f"vector N={n}"] = {"kind": "vector", "env_id": ENV_IDS[0], "n": n}
     timers[f"sb3 N={SB3_N}"] = _vector_env_timer(ENV_IDS[0], SB3_N, sb3=True)
     info[f"sb3 N={SB3_N}"] = {"kind": "sb3", "env_id": ENV_IDS[0], "n": SB3_N}
+    big = max(sizes)  # the physics alone, beside the largest vector env
+    timers[f"physics N={big}"] = _through_batch(big, VehicleParams(), random=True).run
+    info[f"physics N={big}"] = {"kind": "physics", "env_id": None, "n": big}
     missing = []
     for env_id in REFERENCE_IDS:
         t = _single_env_timer(env_id)
@@ -429,6 +428,7 @@ def bench_env(
     by_name = {r["name"]: r for r in rows}
     single = by_name[f"single {ENV_IDS[0]}"]["env_steps_per_s"]
     vec = by_name.get(f"vector N={TARGET_VECTOR_N}")
+    over = by_name[f"vector N={big}"]["wall_s_best"] / by_name[f"physics N={big}"]["wall_s_best"]
     return {
         "benchmark": "env",
         "control_dt_s": CONTROL_DT,
@@ -441,6 +441,12 @@ def bench_env(
         "other_processes_cores": other.cores,
         "rows": rows,
         "references_missing": missing,
+        "vector_over_physics": {
+            "n": big,
+            "ratio": over,
+            "target": TARGET_VECTOR_OVER_PHYSICS,
+            "met": over <= TARGET_VECTOR_OVER_PHYSICS,
+        },
         "targets": {
             "single_env_steps_per_s": {
                 "target": TARGET_SINGLE_SPS,
@@ -473,10 +479,7 @@ def render_env(r: dict) -> str:
     fmt = f"{{:<{widths[0]}}}  " + "  ".join(f"{{:>{w}}}" for w in widths[1:])
     t1 = r["targets"]["single_env_steps_per_s"]
     t2 = r["targets"][f"vector{TARGET_VECTOR_N}_env_steps_per_s"]
-
-    def verdict(t: dict) -> str:
-        return "n/a" if t["met"] is None else ("met" if t["met"] else "MISSED")
-
+    vp = r["vector_over_physics"]
     lines = [
         f"env steps per second: control_dt {r['control_dt_s']} s, {r['steps_per_repeat']} "
         f"step calls per repeat, best of {r['repeats']}; random actions; resets included",
@@ -486,9 +489,11 @@ def render_env(r: dict) -> str:
         fmt.format(*("-" * w for w in widths)),
         *(fmt.format(*row) for row in rows),
         "",
-        f"target: single env >= {t1['target']:,.0f} steps/s: {t1['value']:,.0f}  {verdict(t1)}",
+        f"target: single env >= {t1['target']:,.0f} steps/s: {t1['value']:,.0f}  {_verdict(t1)}",
         f"target: vector env N = {TARGET_VECTOR_N} >= {t2['target']:,.0f} env steps/s: "
-        + ("not run" if t2["value"] is None else f"{t2['value']:,.0f}  {verdict(t2)}"),
+        + ("not run" if t2["value"] is None else f"{t2['value']:,.0f}  {_verdict(t2)}"),
+        f"target: vector env step <= {vp['target']:g}x the physics step alone, N = {vp['n']}: "
+        f"{vp['ratio']:.2f}x  {_verdict(vp)}",
     ]
     if r["references_missing"]:
         lines.append(f"references not installed: {', '.join(r['references_missing'])}")
@@ -507,61 +512,54 @@ class Subcommand(NamedTuple):
     render: Callable[[dict], str]  # result -> printed table
 
 
-def _physics_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--sizes",
-        type=int,
-        nargs="+",
-        default=list(BATCH_SIZES),
-        help="batch sizes besides the single vehicle (default: %(default)s)",
-    )
-    p.add_argument("--duration", type=float, help="simulated seconds per repeat")
-    p.add_argument("--repeats", type=int, help="timed repeats (the best is reported)")
+def _sized(
+    bench: Callable[..., dict],
+    sizes: Sequence[int],
+    sizes_help: str,
+    length: str,
+    full: dict,
+    quick: dict,
+) -> tuple[Callable[[argparse.ArgumentParser], None], Callable[[argparse.Namespace], dict]]:
+    """The options and the run of a benchmark over batch ``sizes`` whose repeat
+    lasts ``length`` ("duration" [s] or "steps"), with its full and --quick settings."""
+    length_help = {"duration": "simulated seconds per repeat", "steps": "step calls per repeat"}
 
+    def add_arguments(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--sizes", type=int, nargs="+", default=list(sizes),
+            help=f"{sizes_help} (default: %(default)s)",
+        )  # fmt: skip
+        p.add_argument(f"--{length}", type=type(full[length]), help=length_help[length])
+        p.add_argument("--repeats", type=int, help="timed repeats (the best is reported)")
 
-def _physics_run(args: argparse.Namespace) -> dict:
-    base = QUICK if args.quick else FULL
-    return bench_physics(
-        batch_sizes=args.sizes,
-        duration=args.duration or base["duration"],
-        repeats=args.repeats or base["repeats"],
-        progress=not args.no_progress,
-    )
+    def run(args: argparse.Namespace) -> dict:
+        base = quick if args.quick else full
+        return bench(
+            args.sizes,
+            getattr(args, length) or base[length],
+            args.repeats or base["repeats"],
+            progress=not args.no_progress,
+        )
 
-
-def _env_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument(
-        "--sizes",
-        type=int,
-        nargs="+",
-        default=list(VECTOR_SIZES),
-        help="vector env sizes (default: %(default)s)",
-    )
-    p.add_argument("--steps", type=int, help="step calls per repeat")
-    p.add_argument("--repeats", type=int, help="timed repeats (the best is reported)")
-
-
-def _env_run(args: argparse.Namespace) -> dict:
-    base = ENV_QUICK if args.quick else ENV_FULL
-    return bench_env(
-        sizes=args.sizes,
-        steps=args.steps or base["steps"],
-        repeats=args.repeats or base["repeats"],
-        progress=not args.no_progress,
-    )
+    return add_arguments, run
 
 
 SUBCOMMANDS: dict[str, Subcommand] = {
     "physics": Subcommand(
         "physics kernel real-time factor and batch throughput",
-        _physics_arguments,
-        _physics_run,
+        *_sized(
+            bench_physics,
+            BATCH_SIZES,
+            "batch sizes besides the single vehicle",
+            "duration",
+            FULL,
+            QUICK,
+        ),
         render_physics,
-    ),
+    ),  # fmt: skip
     "env": Subcommand(
         "env steps per second: single, vector, SB3 adapter, Gymnasium references",
-        _env_arguments,
-        _env_run,
+        *_sized(bench_env, VECTOR_SIZES, "vector env sizes", "steps", ENV_FULL, ENV_QUICK),
         render_env,
     ),
 }

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
+import numpy as np
 import pytest
 
 from eval import bench
@@ -82,3 +83,34 @@ def test_env_quick_writes_the_json(tmp_path, capsys):
     # MuJoCo is optional: either timed or listed as missing, never silently absent
     assert ("reference HalfCheetah-v5" in names) != ("HalfCheetah-v5" in r["references_missing"])
     assert {"single_env_steps_per_s", "vector64_env_steps_per_s"} == set(r["targets"])
+    # the physics alone beside the largest vector env, and the vector env's cost over it
+    physics = next(row for row in r["rows"] if row["kind"] == "physics")
+    assert physics["name"] == "physics N=4" and physics["n"] == 4
+    vp = r["vector_over_physics"]
+    vector = next(row for row in r["rows"] if row["name"] == "vector N=4")
+    assert vp["n"] == 4 and vp["target"] == bench.TARGET_VECTOR_OVER_PHYSICS
+    assert vp["ratio"] == pytest.approx(vector["wall_s_best"] / physics["wall_s_best"])
+    assert vp["met"] == (vp["ratio"] <= vp["target"])
+    assert "the physics step alone" in printed
+
+
+def test_serial_and_parallel_batches_step_alike():
+    """The physics benchmark's serial-vs-parallel pair is one VehicleBatch keyword: the
+    two kernels loop over the same scalar path, so they agree to the last bit."""
+    timers = [bench._through_batch(8, bench.VehicleParams(), parallel=p) for p in (False, True)]
+    assert [t.parallel for t in timers] == [False, True]
+    assert bench._through_batch(8, bench.VehicleParams()).parallel is True  # by size
+    batches = [
+        bench.VehicleBatch(8, bench.VehicleParams(), bench.FrictionMap.uniform(bench.MU),
+                           parallel=p)
+        for p in (False, True)
+    ]  # fmt: skip
+    starts = np.array(
+        [bench.settled_state(1.0 + i, params=bench.VehicleParams()) for i in range(8)]
+    )
+    for b in batches:
+        for i, s in enumerate(starts):
+            b.reset(i, s)
+        for _ in range(3):
+            b.step(np.column_stack([np.full(8, 2.0), np.full(8, 3.0)]))
+    np.testing.assert_array_equal(batches[0].states, batches[1].states)

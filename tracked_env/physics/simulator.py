@@ -80,6 +80,8 @@ class VehicleBatch:
     """N vehicles, their states (N, NX) and outputs (N, NOUT), advanced together.
 
     ``friction`` is one :class:`FrictionMap` for all, or a sequence of N maps.
+    ``parallel`` picks the prange kernel (True) or one thread (False); None picks by
+    size (:data:`PARALLEL_MIN_BATCH`).
     """
 
     def __init__(
@@ -88,6 +90,7 @@ class VehicleBatch:
         params: VehicleParams = VehicleParams(),
         friction: FrictionMap | Sequence[FrictionMap] = FrictionMap.uniform(0.84),
         control_dt: float = 0.1,
+        parallel: bool | None = None,
     ):
         if not (isinstance(n, (int, np.integer)) and n >= 1):
             raise ValueError(f"number of vehicles must be an int >= 1, got {n!r}")
@@ -99,9 +102,8 @@ class VehicleBatch:
         self.outputs = np.zeros((self.n, L.NOUT))
         self.sim_time = np.zeros(self.n)
         self.set_friction(friction)
-        self._kernel = (
-            advance_batch_parallel if self.n >= PARALLEL_MIN_BATCH else advance_batch_serial
-        )
+        self.parallel = self.n >= PARALLEL_MIN_BATCH if parallel is None else bool(parallel)
+        self._kernel = advance_batch_parallel if self.parallel else advance_batch_serial
 
     def set_friction(self, friction: FrictionMap | Sequence[FrictionMap]) -> None:
         """One map for every vehicle, or one per vehicle (then :meth:`set_map` can
