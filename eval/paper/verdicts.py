@@ -80,9 +80,9 @@ def _yes(holds: bool | None, yes: str, no: str, missing: str = "not measured") -
     return missing if holds is None else (yes if holds else no)
 
 
-def _fig6(r6: dict) -> dict:
+def _fig6_slope(r6: dict) -> dict:
     out = {}
-    paper_slope, paper_onset = value("slope_m_per_g"), value("oversteer_onset_g")
+    paper_slope = value("slope_m_per_g")
     s = r6["slope_m_per_g"]
     ok = None if s is None else matches(s, paper_slope)
     out["fig6_slope_matches"] = _v(
@@ -104,6 +104,12 @@ def _fig6(r6: dict) -> dict:
             + _yes(ok, "converged, eps does not shape the slope.", "eps still shows.")
         ),
     )
+    return out
+
+
+def _fig6_oversteer(r6: dict) -> dict:
+    out = {}
+    paper_onset = value("oversteer_onset_g")
     onset, top = r6["oversteer_onset_g"], r6["max_latac_g"]
     ok = oversteer_reproduced(onset, paper_onset)
     seen = f"radius first falls at {onset:.2f} g" if onset is not None else "radius never falls"
@@ -127,6 +133,12 @@ def _fig6(r6: dict) -> dict:
             else "no rollover before oversteer."
         ),
     )
+    return out
+
+
+def _fig6_why(r6: dict) -> dict:
+    out = {}
+    paper_onset = value("oversteer_onset_g")
     lm = r6["least_damped_mode"]
     ok = None
     text = "Fig 6 least-damped hull mode: not linearised."
@@ -264,4 +276,11 @@ def _fig10(r10: dict) -> dict:
 def verdicts(result: dict) -> dict:
     """Every conclusion on a run's ``result`` (fig6, fig7_9, fig10 entries): name ->
     ``{"holds", "rule", "text"}``."""
-    return _fig6(result["fig6"]) | _fig7_9(result["fig7_9"]) | _fig10(result["fig10"])
+    r6 = result["fig6"]
+    return (
+        _fig6_slope(r6)
+        | _fig6_oversteer(r6)
+        | _fig6_why(r6)
+        | _fig7_9(result["fig7_9"])
+        | _fig10(result["fig10"])
+    )
