@@ -10,7 +10,9 @@ loss of control is judged by the env's rule (:func:`tracked_env.events.loss_of_c
 - :mod:`.reference`: the paper's values in one table (value, unit, its words, figure);
 - :mod:`.analysis`: the measurements (circle fit, oversteer onset, high-pass, log
   decrement), pure NumPy;
-- :mod:`.experiments`: the runs of Figs 6, 7-9 and 10;
+- :mod:`.runs`: steer steps through ``VehicleBatch``, judged step by step for loss
+  of control;
+- :mod:`.experiments`: the runs of Figs 6, 7-9 and 10 and their measurements;
 - :mod:`.verdicts`: every conclusion, as a rule on the numbers;
 - :mod:`.plots`, :mod:`.report`, :mod:`.cli`: the figures, the table, the command line.
 

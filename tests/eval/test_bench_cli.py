@@ -9,6 +9,9 @@ import numpy as np
 import pytest
 
 from eval import bench
+from eval.bench import env as bench_env
+from eval.bench import physics as P
+from tracked_env.physics import FrictionMap, VehicleBatch, VehicleParams, settled_state
 
 ENTRY_KEYS = {
     "n",
@@ -88,7 +91,7 @@ def test_env_quick_writes_the_json(tmp_path, capsys):
     assert physics["name"] == "physics N=4" and physics["n"] == 4
     vp = r["vector_over_physics"]
     vector = next(row for row in r["rows"] if row["name"] == "vector N=4")
-    assert vp["n"] == 4 and vp["target"] == bench.TARGET_VECTOR_OVER_PHYSICS
+    assert vp["n"] == 4 and vp["target"] == bench_env.TARGET_VECTOR_OVER_PHYSICS
     assert vp["ratio"] == pytest.approx(vector["wall_s_best"] / physics["wall_s_best"])
     assert vp["met"] == (vp["ratio"] <= vp["target"])
     assert "the physics step alone" in printed
@@ -97,17 +100,15 @@ def test_env_quick_writes_the_json(tmp_path, capsys):
 def test_serial_and_parallel_batches_step_alike():
     """The physics benchmark's serial-vs-parallel pair is one VehicleBatch keyword: the
     two kernels loop over the same scalar path, so they agree to the last bit."""
-    timers = [bench._through_batch(8, bench.VehicleParams(), parallel=p) for p in (False, True)]
+    timers = [P.through_batch(8, VehicleParams(), parallel=p) for p in (False, True)]
     assert [t.parallel for t in timers] == [False, True]
-    assert bench._through_batch(8, bench.VehicleParams()).parallel is True  # by size
+    assert P.through_batch(8, VehicleParams()).parallel is True  # by size
     batches = [
-        bench.VehicleBatch(8, bench.VehicleParams(), bench.FrictionMap.uniform(bench.MU),
+        VehicleBatch(8, VehicleParams(), FrictionMap.uniform(P.MU),
                            parallel=p)
         for p in (False, True)
     ]  # fmt: skip
-    starts = np.array(
-        [bench.settled_state(1.0 + i, params=bench.VehicleParams()) for i in range(8)]
-    )
+    starts = np.array([settled_state(1.0 + i, params=VehicleParams()) for i in range(8)])
     for b in batches:
         for i, s in enumerate(starts):
             b.reset(i, s)

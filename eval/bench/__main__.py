@@ -1,0 +1,5 @@
+"""``python -m eval.bench``."""
+
+from . import main
+
+raise SystemExit(main())
