@@ -43,7 +43,9 @@ def steer_steps(
     no road departure).
     """
     n = len(cases)
-    batch = VehicleBatch(n, params, [FrictionMap.uniform(c.mu) for c in cases], sample_dt)
+    batch = VehicleBatch(
+        n, params, [FrictionMap.uniform(c.mu) for c in cases], control_dt=sample_dt
+    )
     straight, turning = np.empty((n, L.NU)), np.empty((n, L.NU))
     for i, c in enumerate(cases):
         batch.reset(i, settled_state(c.speed, params=params))
@@ -56,10 +58,8 @@ def steer_steps(
         cmd = turning if tk - sample_dt >= STEER_ON - 1e-9 else straight
         outputs[:, k] = batch.step(cmd, raise_on_blowup=False)
         states[:, k] = batch.states
-    flat = (-1, L.NX), (-1, L.NOUT)
-    kinds = loss_of_control(
-        states.reshape(flat[0]), outputs.reshape(flat[1]), None, EventConfig(), None
-    ).reshape(n, t.size)
+    every_step = states.reshape(-1, L.NX), outputs.reshape(-1, L.NOUT)
+    kinds = loss_of_control(*every_step, None, EventConfig(), None).reshape(n, t.size)
     loss = []
     for row in kinds:
         hit = np.flatnonzero(row != None)  # noqa: E711 (an object array: elementwise)
