@@ -38,11 +38,11 @@ import numba
 import numpy as np
 from tqdm import tqdm
 
+from tracked_env.actions import differential_speeds
 from tracked_env.physics import (
     FrictionMap,
     VehicleBatch,
     VehicleParams,
-    differential_speeds,
     gear_table,
     settled_state,
 )

@@ -1,4 +1,5 @@
-"""Action spaces of the two driving modes, and the one check every env applies.
+"""Actions of the two driving modes: their spaces, the one check every env applies,
+and the one mapping from an action to belt commands.
 
 - ``tracks`` (``CVRT-Corner-v0``): ``Box(-1, 1, (2,), float32)``, the left and right
   commanded belt speeds as fractions of ``max_track_speed``. Values outside [-1, 1]
@@ -6,15 +7,23 @@
 - ``gear`` (``CVRT-CornerGear-v0``): ``MultiDiscrete([7, 3, K])``: gear index 0..6
   (gears 1..7), steer index (0 left, 1 straight, 2 right, at the gear's fixed steer
   ratio), throttle index 0..K-1 (fraction ``i/(K-1)`` of the gear's maximum speed).
-  Out-of-range indices raise.
+  Out-of-range indices raise. The gear, steer and throttle become belt speeds through
+  the CVR(T)'s controlled differential (:func:`differential_speeds`).
 """
 
 from __future__ import annotations
+
+from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 from gymnasium import spaces
 
 from .config import EnvConfig
+from .physics import gear_table
+
+#: Steer index of the gear action -> steer sign (+1 left turn, ISO 8855).
+STEER_SIGN = np.array([1, 0, -1])
 
 
 def action_space(cfg: EnvConfig) -> spaces.Space:
@@ -59,3 +68,81 @@ def check_actions(actions, cfg: EnvConfig, n: int, single: bool) -> np.ndarray:
             f"got {a[row, col]} (action {a[row].tolist()})"
         )
     return a
+
+
+# ---------------------------------------------------------------- command mapping
+
+
+class Command(NamedTuple):
+    """What a checked action commands, per vehicle."""
+
+    belts: np.ndarray  # (N, 2) [m/s] commanded left and right belt speeds
+    gear: np.ndarray | None  # (N,) 1..7, gear mode only (else None: unchanged)
+    steer: np.ndarray | None  # (N,) +1 left, 0, -1 right
+    throttle: np.ndarray | None  # (N,) fraction of the gear's maximum speed
+
+
+@lru_cache(maxsize=4)
+def gear_arrays(third_gear_ratio: str) -> tuple[np.ndarray, np.ndarray]:
+    """(maximum speed [m/s], steer ratio n [-]) of gears 1..7, as read-only (7,) arrays."""
+    gears = gear_table(third_gear_ratio)
+    top = np.array([g.max_speed for g in gears])
+    ratio = np.array([g.steer_ratio for g in gears])
+    top.setflags(write=False)
+    ratio.setflags(write=False)
+    return top, ratio
+
+
+def belt_scale(cfg: EnvConfig) -> float:
+    """[m/s] the largest belt speed an action can command (the observation's scale)."""
+    if cfg.action_mode == "gear":
+        return float(gear_arrays(cfg.third_gear_ratio)[0].max())
+    return cfg.max_track_speed
+
+
+def command(actions: np.ndarray, cfg: EnvConfig) -> Command:
+    """Belt commands of checked actions (N, 2) (tracks) or (N, 3) (gear).
+
+    Tracks: ``clip(action, -1, 1) * max_track_speed``. Gear: mean speed = throttle
+    fraction x the gear's maximum speed, split by :func:`differential_speeds` at the
+    gear's steer ratio.
+    """
+    if cfg.action_mode == "tracks":
+        return Command(np.clip(actions, -1.0, 1.0) * cfg.max_track_speed, None, None, None)
+    top, ratio = gear_arrays(cfg.third_gear_ratio)
+    gear_idx, steer_idx, level = actions[:, 0], actions[:, 1], actions[:, 2]
+    steer = STEER_SIGN[steer_idx]
+    throttle = level / (cfg.throttle_levels - 1)
+    mean = throttle * top[gear_idx]
+    # indices checked by check_actions, ratios from Table 1: no re-check
+    left, right = differential_speeds_unchecked(mean, ratio[gear_idx], steer)
+    return Command(np.stack([left, right], axis=1), gear_idx + 1, steer, throttle)
+
+
+def differential_speeds(mean_speed, steer_ratio, steer):
+    """Belt speeds (left, right) [m/s] from a controlled-differential steer.
+
+    The outer track runs at ``2n/(n+1)`` and the inner at ``2/(n+1)`` times the
+    commanded mean, so the mean stays ``mean_speed`` and the ratio is ``n``.
+    ``steer`` is +1 for a left turn (ISO 8855: positive yaw), -1 right, 0 straight.
+    Scalars give floats; arrays (broadcast together) give arrays.
+    """
+    n = np.asarray(steer_ratio, dtype=np.float64)
+    st = np.asarray(steer)
+    if np.any(np.abs(st) > 1) or np.any(st != np.round(st)):
+        raise ValueError(f"steer must be -1, 0 or +1, got {steer!r}")
+    if not np.all(n >= 1.0) or not np.all(np.isfinite(n)):
+        raise ValueError(f"steer_ratio must be finite and >= 1, got {steer_ratio!r}")
+    left, right = differential_speeds_unchecked(np.asarray(mean_speed, dtype=np.float64), n, st)
+    if left.ndim == 0:
+        return float(left), float(right)
+    return left, right
+
+
+def differential_speeds_unchecked(mean: np.ndarray, n: np.ndarray, steer: np.ndarray):
+    """:func:`differential_speeds` for arrays already checked (the env's hot path)."""
+    outer = 2.0 * n / (n + 1.0) * mean
+    inner = 2.0 / (n + 1.0) * mean
+    left = np.where(steer > 0, inner, np.where(steer < 0, outer, mean))
+    right = np.where(steer > 0, outer, np.where(steer < 0, inner, mean))
+    return left, right

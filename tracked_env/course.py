@@ -147,3 +147,22 @@ def centreline(c: np.ndarray, step: float = 0.5) -> np.ndarray:
     x[e] = la + rc * math.sin(th) + along * math.cos(he)
     y[e] = d * rc * (1.0 - math.cos(th)) + along * math.sin(he)
     return np.stack([x, y], axis=1)
+
+
+@njit(cache=True)
+def project_grids(courses, x0, y0, nx, ny, cell, offset, s_out, e_out):
+    """Progress and lateral offset of the cell centres of one grid per course.
+
+    Grid m has ``ny[m] x nx[m]`` cells of ``cell[m]`` metres from corner
+    ``(x0[m], y0[m])``; cell (i, j)'s centre ``(x0 + (i + 0.5) cell, y0 + (j + 0.5)
+    cell)`` lands at ``offset[m] + j nx[m] + i`` of the flat outputs (row-major grids).
+    """
+    for m in range(courses.shape[0]):
+        k = course_constants(courses[m])
+        for j in range(ny[m]):
+            y = y0[m] + (j + 0.5) * cell[m]
+            row = offset[m] + j * nx[m]
+            for i in range(nx[m]):
+                s, e, _, _ = project_with(k, x0[m] + (i + 0.5) * cell[m], y)
+                s_out[row + i] = s
+                e_out[row + i] = e

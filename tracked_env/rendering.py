@@ -17,10 +17,11 @@ from .physics import layout as L
 #: Frame size [px] and scale [px/m]: a 60 m square view around the vehicle.
 FRAME_SIZE = 600
 PX_PER_M = 10.0
-#: [m] drawn hull outline (cosmetic: the model's hull is a rigid body with no shape).
-HULL_LENGTH = 4.4
-HULL_WIDTH = 2.2
-TRACK_DRAW_WIDTH = 0.45  # [m] drawn track width
+#: [m] drawn track width, and the hull drawn this far beyond each end of the track
+#: run (cosmetic: the model's hull is a rigid body with no shape). The track run's
+#: length and the track centres come from the vehicle parameters.
+TRACK_DRAW_WIDTH = 0.45
+HULL_OVERHANG = 0.9
 GRASS = np.array([70, 110, 60], dtype=np.float64)
 DRY = np.array([190, 185, 175], dtype=np.float64)  # mu >= 0.9
 WET = np.array([40, 90, 200], dtype=np.float64)  # mu <= 0.1
@@ -53,8 +54,8 @@ class Renderer:
         if not task.open:
             ss = np.empty(xs.size)
             ee = np.empty(xs.size)
-            C.project_points(task.courses[i], xs.ravel().copy(), ys.ravel().copy(), ss, ee)
-            off = (np.abs(ee) > 0.5 * task.courses[i, C.WIDTH]).reshape(n, n)
+            C.project_points(task.state.courses[i], xs.ravel().copy(), ys.ravel().copy(), ss, ee)
+            off = (np.abs(ee) > 0.5 * task.state.courses[i, C.WIDTH]).reshape(n, n)
             rgb[off] = 0.55 * rgb[off] + 0.45 * GRASS
         img = Image.fromarray(rgb.astype(np.uint8)).resize((self.size, self.size), Image.NEAREST)
         draw = ImageDraw.Draw(img)
@@ -63,16 +64,18 @@ class Renderer:
             return ((x - cx + half) * self.scale, (cy + half - y) * self.scale)
 
         if not task.open:
-            line = C.centreline(task.courses[i], step=1.0)
+            line = C.centreline(task.state.courses[i], step=1.0)
             pts = [px(x, y) for x, y in line]
             draw.line(pts, fill=(250, 250, 250), width=1)
         if len(path) > 1:
             draw.line([px(x, y) for x, y in path[-400:]], fill=(230, 60, 40), width=2)
-        self._vehicle(draw, px, s)
+        self._vehicle(draw, px, s, task.cfg.vehicle.suspension)
         self._readout(draw, task, i)
         return np.asarray(img, dtype=np.uint8).copy()
 
-    def _vehicle(self, draw, px, s) -> None:
+    def _vehicle(self, draw, px, s, susp) -> None:
+        """Hull and tracks: the tracks' ground run (``ground_length``) centred at
+        +-``track_width``/2, the hull over both tracks plus :data:`HULL_OVERHANG`."""
         yaw = s[L.PSI]
         c, sn = math.cos(yaw), math.sin(yaw)
 
@@ -80,10 +83,10 @@ class Renderer:
             corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
             return [px(s[L.X] + c * a - sn * b, s[L.Y] + sn * a + c * b) for a, b in corners]
 
-        hl, hw = HULL_LENGTH / 2, HULL_WIDTH / 2
+        tl, tw, gauge = susp.ground_length / 2, TRACK_DRAW_WIDTH / 2, susp.track_width / 2
+        hl, hw = tl + HULL_OVERHANG, gauge + tw
         draw.polygon(rect(-hl, hl, -hw, hw), fill=(95, 105, 70), outline=(20, 20, 20))
-        tl, tw = 1.3, TRACK_DRAW_WIDTH / 2
-        for side in (0.85, -0.85):
+        for side in (gauge, -gauge):
             draw.polygon(rect(-tl, tl, side - tw, side + tw), fill=(30, 30, 30))
         draw.line(
             [px(s[L.X], s[L.Y]), px(s[L.X] + c * hl, s[L.Y] + sn * hl)], fill=(250, 220, 0), width=2
@@ -92,19 +95,20 @@ class Renderer:
     def _readout(self, draw, task, i: int) -> None:
         s = task.batch.states[i]
         o = task.batch.outputs[i]
+        ep = task.state
         speed = math.hypot(s[L.U], s[L.V])
         lines = [
             f"speed {speed:5.2f} m/s ({3.6 * speed:5.1f} km/h)",
             f"side slip {math.degrees(o[L.SIDE_SLIP]):6.1f} deg   "
             f"roll {math.degrees(s[L.PHI]):5.1f} deg",
             f"mu under tracks L {o[L.MU_L]:.2f}  R {o[L.MU_R]:.2f}",
-            f"t {task.batch.sim_time[i]:5.1f} s   progress {task.progress[i]:6.1f} m",
+            f"t {task.batch.sim_time[i]:5.1f} s   progress {task.state.progress[i]:6.1f} m",
         ]
         if task.cfg.action_mode == "gear":
-            steer = {1: "left", 0: "straight", -1: "right"}[int(task.steer[i])]
-            lines.insert(1, f"gear {task.gear[i]}  steer {steer}  throttle {task.throttle[i]:.2f}")
-        if task.loss_of_control[i] is not None:
-            lines.append(f"LOSS OF CONTROL: {task.loss_of_control[i]}")
+            steer = {1: "left", 0: "straight", -1: "right"}[int(task.state.steer[i])]
+            lines.insert(1, f"gear {ep.gear[i]}  steer {steer}  throttle {ep.throttle[i]:.2f}")
+        if ep.loss_of_control[i] is not None:
+            lines.append(f"LOSS OF CONTROL: {ep.loss_of_control[i]}")
         draw.rectangle([4, 4, 330, 8 + 14 * len(lines)], fill=(0, 0, 0))
         for k, text in enumerate(lines):
             draw.text((8, 6 + 14 * k), text, fill=(255, 255, 255))

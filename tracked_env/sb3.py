@@ -15,22 +15,8 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv, VecMonitor
 
+from .envs.common import info_rows
 from .envs.vector_env import CornerVectorEnv
-
-
-def info_rows(info: dict[str, Any], indices) -> list[dict[str, Any]]:
-    """Per-env dicts from a batch ``info`` (dict of arrays), without the ``_key`` masks
-    and the autoreset entries (``final_obs``, ``final_info``)."""
-    indices = list(indices)
-    skip = ("final_obs", "final_info")
-    keys = [k for k in info if not k.startswith("_") and k not in skip]
-    cols = []
-    for k in keys:
-        v = info[k]
-        cols.append(
-            [v[i] for i in indices] if v.ndim > 1 or v.dtype == object else v[indices].tolist()
-        )
-    return [dict(zip(keys, vals, strict=True)) for vals in zip(*cols, strict=True)]
 
 
 class CornerSB3VecEnv(VecEnv):

@@ -11,15 +11,19 @@ Scenarios (``FrictionConfig.scenarios``):
   wet to dry).
 
 All randomness comes from the generator passed to :func:`draw_friction`, so a seeded
-env repeats; :func:`friction_map` builds the map from the draws.
+env repeats; :func:`friction_map` builds the map from the draws, and
+:func:`friction_maps` the maps of many episodes at once (the vector env's resets).
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+
 import numpy as np
 
 from .config import FrictionConfig
-from .course import ANGLE, APPROACH, RADIUS, WIDTH, centreline, project_points
+from .course import ANGLE, APPROACH, RADIUS, WIDTH, centreline, project_grids
 from .physics import FrictionMap
 
 #: [m] friction-map margin beyond the road edge on each side. Road departure ends an
@@ -53,14 +57,38 @@ def friction_map(
 ) -> tuple[FrictionMap, dict]:
     """The friction map of ``draw`` on ``course`` (None: the open ground), and its
     description (scenario name and numbers) for the episode record."""
-    scenario, mu, low, u = draw["scenario"], draw["mu"], draw["low_mu"], draw["u"]
-    desc: dict = {"scenario": scenario, "mu": mu}
-    if scenario == "uniform":
-        return FrictionMap.uniform(mu), desc
-    desc["low_mu"] = low
-    if course is None:
-        return _open_ground(scenario, mu, low, u, desc), desc
+    courses = None if course is None else np.asarray(course, dtype=np.float64)[None]
+    return friction_maps([draw], [cfg], courses)[0]
 
+
+def friction_maps(
+    draws: Sequence[dict], cfgs: Sequence[FrictionConfig], courses: np.ndarray | None
+) -> list[tuple[FrictionMap, dict]]:
+    """:func:`friction_map` of k episodes at once (``courses`` (k, NCOURSE), or None on
+    open ground): the grids of every course scenario are projected in one call."""
+    out: list = [None] * len(draws)
+    grids = []  # (episode, field, cell, x0, y0, nx, ny) of the course grids to sample
+    for j, (draw, cfg) in enumerate(zip(draws, cfgs, strict=True)):
+        scenario, mu, low, u = draw["scenario"], draw["mu"], draw["low_mu"], draw["u"]
+        desc: dict = {"scenario": scenario, "mu": mu}
+        if scenario == "uniform":
+            out[j] = (FrictionMap.uniform(mu), desc)
+            continue
+        desc["low_mu"] = low
+        if courses is None:
+            out[j] = (_open_ground(scenario, mu, low, u, desc), desc)
+            continue
+        field = _course_field(scenario, mu, low, u, courses[j], desc)
+        out[j] = desc
+        grids.append((j, field, cfg.cell, *_grid_extent(courses[j], cfg.cell)))
+    if grids:
+        _sample_grids(grids, courses, out)
+    return out
+
+
+def _course_field(scenario: str, mu: float, low: float, u: np.ndarray, course, desc: dict):
+    """The friction ``field(s, e)`` of a scenario on a course, over its progress ``s``
+    and lateral offset ``e`` [m]; its numbers go into ``desc``."""
     arc = course[RADIUS] * course[ANGLE]
     entry = course[APPROACH]
     if scenario == "patch":
@@ -86,25 +114,35 @@ def friction_map(
         def field(s, e):
             return np.where(s < at, before, after)
 
-    return _course_map(course, field, cfg.cell), desc
+    return field
 
 
-def _course_map(course: np.ndarray, field, cell: float) -> FrictionMap:
-    """Sample ``field(s, e)`` over a grid covering the course and its margins."""
+def _grid_extent(course: np.ndarray, cell: float) -> tuple[float, float, int, int]:
+    """(x0, y0, nx, ny) of a grid of ``cell`` covering the course and its margins, as
+    ``FrictionMap.from_function`` lays it out."""
     step = 2.0  # [m] centreline sampling for the extent; the pad covers the sag between
     pts = centreline(course, step=step)
     pad = 0.5 * course[WIDTH] + MAP_MARGIN + step
     xa, ya = pts.min(axis=0) - pad
     xb, yb = pts.max(axis=0) + pad
+    nx = max(1, int(math.ceil((xb - xa) / cell)))
+    ny = max(1, int(math.ceil((yb - ya) / cell)))
+    return xa, ya, nx, ny
 
-    def mu_xy(x, y):
-        xs, ys = np.broadcast_arrays(x, y)
-        s = np.empty(xs.size)
-        e = np.empty(xs.size)
-        project_points(course, xs.ravel().copy(), ys.ravel().copy(), s, e)
-        return field(s, e).reshape(xs.shape)
 
-    return FrictionMap.from_function(mu_xy, (xa, xb), (ya, yb), cell)
+def _sample_grids(grids: list, courses: np.ndarray, out: list) -> None:
+    """Sample every course grid's field at its cell centres; fill ``out`` with maps."""
+    j, fields, cell, x0, y0, nx, ny = zip(*grids, strict=True)
+    nx, ny = np.array(nx, dtype=np.int64), np.array(ny, dtype=np.int64)
+    offset = np.concatenate([[0], np.cumsum(nx * ny)])
+    s = np.empty(offset[-1])
+    e = np.empty(offset[-1])
+    cells = np.array(cell, dtype=np.float64)
+    project_grids(courses[list(j)], np.array(x0), np.array(y0), nx, ny, cells, offset[:-1], s, e)
+    for m, k in enumerate(j):
+        a, b = offset[m], offset[m + 1]
+        grid = fields[m](s[a:b], e[a:b]).reshape(ny[m], nx[m])
+        out[k] = (FrictionMap(grid, x0=x0[m], y0=y0[m], cell=cell[m]), out[k])
 
 
 def _open_ground(scenario: str, mu: float, low: float, u: np.ndarray, desc: dict) -> FrictionMap:

@@ -9,8 +9,9 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
+from tracked_env.actions import differential_speeds
 from tracked_env.config import FrictionConfig
-from tracked_env.physics import FrictionMap, differential_speeds, gear_table
+from tracked_env.physics import FrictionMap, gear_table
 
 from .conftest import ENV_IDS, GEAR_ID, TRACKS_ID
 

@@ -144,3 +144,25 @@ def test_gear_frame_differs_from_tracks_frame():
     assert fa.shape == fb.shape
     top = slice(0, 90)
     assert not np.array_equal(fa[top], fb[top])
+
+
+def test_drawing_follows_the_vehicle_parameters():
+    """The drawn tracks and hull come from ``vehicle_params`` (track centres at
+    +-track_width/2, track run ground_length): wider tracks draw a different vehicle
+    on the same ground and state, the default parameters the same one."""
+    from tracked_env.physics import SuspensionParams, VehicleParams
+
+    wide = VehicleParams(suspension=SuspensionParams(track_width=2.3, ground_length=3.2))
+    frames = []
+    for params in (VehicleParams(), VehicleParams(), wide):
+        env = gym.make(
+            TRACKS_ID, render_mode="rgb_array", course="open", friction=0.8, vehicle_params=params
+        )
+        env.reset(seed=0, options={"initial_speed": 2.0})
+        frames.append(env.render())
+        env.close()
+    np.testing.assert_array_equal(frames[0], frames[1])
+    changed = np.any(frames[0] != frames[2], axis=2)
+    assert changed.any()
+    rows, cols = np.nonzero(changed)  # only around the vehicle, at the frame's centre
+    assert np.all(np.abs(rows - 300) < 40) and np.all(np.abs(cols - 300) < 40)

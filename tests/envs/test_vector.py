@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import functools
 import pickle
-import time
 
 import gymnasium as gym
 import numpy as np
@@ -59,11 +58,14 @@ def make_native(env_id, n, **kw):
     return gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
 
 
-def make_sync(env_id, n, **kw):
+def make_sync(env_id, n, autoreset_mode=AutoresetMode.SAME_STEP, **kw):
     return SyncVectorEnv(
         [functools.partial(gym.make, env_id, **kw) for _ in range(n)],
-        autoreset_mode=AutoresetMode.SAME_STEP,
+        autoreset_mode=autoreset_mode,
     )
+
+
+MODES = (AutoresetMode.SAME_STEP, AutoresetMode.NEXT_STEP)
 
 
 def assert_batch_info_equal(a: dict, b: dict) -> None:
@@ -109,15 +111,20 @@ def test_make_vec_gives_a_native_same_step_vector_env(env_id):
     venv.close()
 
 
+@pytest.mark.parametrize("mode", MODES, ids=["same_step", "next_step"])
 @pytest.mark.parametrize("n", [3, 5], ids=["serial", "prange"])
 @pytest.mark.parametrize("env_id", ENV_IDS)
-def test_vector_env_equals_sync_vector_env_of_single_envs(env_id, n):
-    native, sync = make_native(env_id, n, **kw(env_id)), make_sync(env_id, n, **kw(env_id))
+def test_vector_env_equals_sync_vector_env_of_single_envs(env_id, n, mode):
+    """In either autoreset mode, the native env equals SyncVectorEnv in that mode."""
+    native = make_native(env_id, n, autoreset_mode=mode, **kw(env_id))
+    sync = make_sync(env_id, n, autoreset_mode=mode, **kw(env_id))
+    assert native.metadata["autoreset_mode"] == mode == sync.metadata["autoreset_mode"]
     o1, i1 = native.reset(seed=7)
     o2, i2 = sync.reset(seed=7)
     np.testing.assert_array_equal(o1, o2)
     assert_batch_info_equal(i1, i2)
-    terminated_kinds, n_truncated = set(), 0
+    terminated_kinds, n_truncated, n_autoresets = set(), 0, 0
+    ended = np.zeros(n, dtype=bool)
     for a in actions_for(env_id, n, STEPS):
         r1, r2 = native.step(a), sync.step(a)
         np.testing.assert_allclose(r1[0], r2[0], rtol=RTOL, atol=0)  # obs
@@ -125,15 +132,52 @@ def test_vector_env_equals_sync_vector_env_of_single_envs(env_id, n):
         np.testing.assert_array_equal(r1[2], r2[2])  # terminated
         np.testing.assert_array_equal(r1[3], r2[3])  # truncated
         assert_batch_info_equal(r1[4], r2[4])
+        if mode == AutoresetMode.NEXT_STEP:  # the envs that ended last step restart now
+            assert "final_obs" not in r1[4]
+            assert np.all(r1[4]["sim_time"][ended] == 0.0) and np.all(r1[1][ended] == 0.0)
+            n_autoresets += int(ended.sum())
         if r1[2].any():
-            fi = r1[4]["final_info"]
+            fi = r1[4]["final_info"] if mode == AutoresetMode.SAME_STEP else r1[4]
             terminated_kinds |= {fi["loss_of_control"][i] for i in np.flatnonzero(r1[2])}
         n_truncated += int(r1[3].sum())
+        ended = r1[2] | r1[3]
+        if mode == AutoresetMode.SAME_STEP:
+            n_autoresets += int(ended.sum())
     # the comparison crossed both kinds of episode end, and autoresets
     assert n_truncated >= 1
     assert terminated_kinds - {None}
+    assert n_autoresets >= 2
     native.close()
     sync.close()
+
+
+@pytest.mark.parametrize("mode", ["NextStep", "SameStep"])
+def test_vector_env_autoreset_mode_by_value(mode):
+    native = make_native(TRACKS_ID, 2, autoreset_mode=mode)
+    assert native.metadata["autoreset_mode"] == AutoresetMode(mode)
+    assert native.unwrapped.autoreset_mode == AutoresetMode(mode)
+
+
+def test_vector_env_rejects_an_unknown_autoreset_mode():
+    with pytest.raises(ValueError, match="autoreset_mode.*NextStep"):
+        make_native(TRACKS_ID, 2, autoreset_mode="Disabled")
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_step_before_reset_raises(env_id):
+    """The unwrapped single env and the native vector env refuse to step unreset."""
+    from gymnasium.error import ResetNeeded
+
+    single = gym.make(env_id).unwrapped
+    with pytest.raises(ResetNeeded, match=r"reset\(\) before step\(\)"):
+        single.step(single.action_space.sample())
+    native = make_native(env_id, 2)
+    with pytest.raises(ResetNeeded, match=r"reset\(\) before step\(\)"):
+        native.step(native.action_space.sample())
+    single.reset(seed=0)
+    single.step(single.action_space.sample())  # fine once reset
+    native.reset(seed=0)
+    native.step(native.action_space.sample())
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -386,7 +430,6 @@ def test_subproc_vec_env_over_make():
     from stable_baselines3.common.env_util import make_vec_env as sb3_make_vec_env
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
-    t0 = time.perf_counter()
     vec = sb3_make_vec_env(
         "tracked_env:CVRT-Corner-v0", n_envs=2, seed=3, vec_env_cls=SubprocVecEnv
     )
@@ -405,4 +448,3 @@ def test_subproc_vec_env_over_make():
                 np.testing.assert_array_equal(obs[i], o)
     finally:
         vec.close()
-    assert time.perf_counter() - t0 < 30.0

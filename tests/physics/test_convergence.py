@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from tracked_env.actions import differential_speeds
 from tracked_env.physics import (
     SolverParams,
     TrackParams,
     VehicleParams,
-    differential_speeds,
     gear_table,
     settled_state,
 )

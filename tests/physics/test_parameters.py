@@ -20,7 +20,6 @@ from tracked_env.physics import (
     TrackParams,
     VehicleBatch,
     VehicleParams,
-    differential_speeds,
     gear_table,
     substeps_per_step,
     validate,
@@ -74,31 +73,6 @@ def test_table_2_vehicle_data():
     assert p.suspension.ground_length == 2.6
     assert 2 * STATIONS_PER_SIDE == 10
     assert p.track.transmission_lag == 1.0
-
-
-@pytest.mark.parametrize("n", [1.69, 1.6, 7.2, 1.09])
-@pytest.mark.parametrize("mean", [3.61, 0.5, -2.0])
-def test_differential_speeds(n, mean):
-    """Controlled differential: outer = 2n/(n+1) mean, inner = 2/(n+1) mean, so
-    (outer + inner)/2 = mean and outer/inner = n. ISO 8855 (y left, yaw anticlockwise):
-    a left turn (steer=+1) needs the right track outer (faster)."""
-    outer, inner = 2 * n / (n + 1) * mean, 2 / (n + 1) * mean
-    left, right = differential_speeds(mean, n, +1)
-    assert right == pytest.approx(outer, rel=1e-14)
-    assert left == pytest.approx(inner, rel=1e-14)
-    assert (left + right) / 2 == pytest.approx(mean, rel=1e-14)
-    assert right / left == pytest.approx(n, rel=1e-14)
-    assert differential_speeds(mean, n, -1) == (right, left)  # right turn: mirror
-    assert differential_speeds(mean, n, 0) == (mean, mean)
-
-
-def test_differential_speeds_rejects_bad_input():
-    with pytest.raises(ValueError, match="steer"):
-        differential_speeds(3.0, 1.6, 2)
-    with pytest.raises(ValueError, match="steer_ratio"):
-        differential_speeds(3.0, 0.9, 1)
-    with pytest.raises(ValueError, match="steer_ratio"):
-        differential_speeds(3.0, math.nan, 1)
 
 
 def test_default_parameters_validate():

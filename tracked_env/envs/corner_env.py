@@ -1,4 +1,8 @@
-"""The single-vehicle Gymnasium envs: ``CVRT-Corner-v0`` and ``CVRT-CornerGear-v0``."""
+"""The single-vehicle Gymnasium envs: ``CVRT-Corner-v0`` and ``CVRT-CornerGear-v0``.
+
+An adapter over a :class:`~tracked_env.task.CornerTask` of one vehicle: no physics,
+observation, reward or event code here.
+"""
 
 from __future__ import annotations
 
@@ -6,56 +10,38 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from gymnasium import spaces
+from gymnasium.error import ResetNeeded
 
 from ..actions import action_space, check_actions
 from ..config import EnvConfig, make_config, parse_options
-from ..task import CornerTask, observation_table
+from ..task import CornerTask
+from .common import RENDER_MODES, check_render_mode, info_rows, observation_space
 from .docs import ENV_DOC
 
-
-def info_row(info: dict[str, np.ndarray], i: int) -> dict[str, Any]:
-    """Vehicle ``i``'s entries of a batch ``info``: floats, bools, (k,) arrays, str/None."""
-    row: dict[str, Any] = {}
-    for k, v in info.items():
-        x = v[i]
-        if isinstance(x, np.ndarray):
-            row[k] = x
-        elif v.dtype == bool:
-            row[k] = bool(x)
-        elif v.dtype == object:
-            row[k] = x
-        else:
-            row[k] = float(x)
-    return row
+_FIRST = np.zeros(1, dtype=np.int64)
 
 
 class CornerEnv(gym.Env):
     __doc__ = ENV_DOC
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+    metadata = {"render_modes": RENDER_MODES, "render_fps": 10}
     action_mode = "tracks"
 
     def __init__(self, render_mode: str | None = None, **kwargs: Any):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(
-                f"render_mode must be None or one of {self.metadata['render_modes']} "
-                f"('human' comes through gymnasium.make), got {render_mode!r}"
-            )
+        check_render_mode(render_mode)
         self.render_mode = render_mode
         self.cfg: EnvConfig = make_config(self.action_mode, **kwargs)
         self.task = CornerTask(self.cfg, 1)
         self.action_space = action_space(self.cfg)
-        self.observation_space = spaces.Box(
-            -np.inf, np.inf, shape=(self.task.obs_dim,), dtype=np.float32
-        )
+        self.observation_space = observation_space(self.task.obs_dim)
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.cfg.control_dt)}
         self._path: list[tuple[float, float]] = []
         self._renderer = None
+        self._started = False
 
     @property
     def observation_names(self) -> list[str]:
-        return [name for name, _, _ in observation_table(self.cfg)]
+        return [row.name for row in self.task.rows]
 
     @property
     def episode(self) -> dict:
@@ -65,15 +51,18 @@ class CornerEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         opts = parse_options(options, self.cfg)
-        self.task.reset_vehicle(0, self.np_random, opts)
-        info = info_row(self.task.info(), 0)
+        self.task.reset(_FIRST, [self.np_random], [opts])
+        self._started = True
+        info = info_rows(self.task.info(), _FIRST)[0]
         self._path = [(info["x"], info["y"])]
         return self.task.observe()[0], info
 
     def step(self, action):
+        if not self._started:
+            raise ResetNeeded(f"{type(self).__name__}: call reset() before step()")
         a = check_actions(action, self.cfg, 1, single=True)
         obs, reward, terminated = self.task.step(a)
-        info = info_row(self.task.info(), 0)
+        info = info_rows(self.task.info(), _FIRST)[0]
         if self.render_mode is not None:
             self._path.append((info["x"], info["y"]))
         return obs[0], float(reward[0]), bool(terminated[0]), False, info

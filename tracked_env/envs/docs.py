@@ -4,15 +4,16 @@ from __future__ import annotations
 
 from ..config import KWARGS, OPTIONS, make_config
 from ..events import LOC_KINDS
-from ..task import observation_table
+from ..task import observation_rows
 
 
 def observation_markdown(action_mode: str = "tracks", **kwargs) -> str:
-    """The observation table of an env config as Markdown (README and docstring)."""
-    rows = ["| index | name | unit | scale |", "|---|---|---|---|"]
-    for i, (name, unit, scale) in enumerate(observation_table(make_config(action_mode, **kwargs))):
-        rows.append(f"| {i} | `{name}` | {unit} | {scale:g} |")
-    return "\n".join(rows)
+    """The observation table of an env config as Markdown (README and docstring),
+    printed from the rows that build the observation."""
+    lines = ["| index | name | unit | scale | meaning |", "|---|---|---|---|---|"]
+    for i, row in enumerate(observation_rows(make_config(action_mode, **kwargs))):
+        lines.append(f"| {i} | `{row.name}` | {row.unit} | {row.scale:g} | {row.meaning} |")
+    return "\n".join(lines)
 
 
 ENV_DOC = f"""
@@ -83,7 +84,9 @@ Unknown names and impossible values raise `ValueError` naming them.
 ## Vectorized environment
 
 `gymnasium.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")` steps
-all N vehicles in one kernel call (same-step autoreset);
+all N vehicles in one kernel call; autoreset same-step by default, next-step with
+`autoreset_mode="NextStep"` (`gymnasium.vector.AutoresetMode`), as
+`metadata["autoreset_mode"]` says;
 `tracked_env.sb3.make_vec_env(id, n_envs)` is the SB3 `VecEnv` over the same batch.
 
 ## Version history

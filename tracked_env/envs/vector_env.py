@@ -1,11 +1,24 @@
 """Native Gymnasium vector env: N vehicles advanced by one kernel call per step.
 
-Autoreset is same-step (``AutoresetMode.SAME_STEP``): an env that terminates or
-truncates is reset within the same ``step``; the observation returned is the new
-episode's first, the last one is in ``info["final_obs"]`` and its info in
-``info["final_info"]``, each with its ``_key`` mask, exactly as Gymnasium's
-``SyncVectorEnv(..., autoreset_mode=SAME_STEP)`` over N single envs gives them.
-The time limit (``max_episode_steps``) is applied here.
+Both of Gymnasium's autoreset modes, chosen by the constructor kwarg ``autoreset_mode``
+(an :class:`~gymnasium.vector.AutoresetMode` or its value, ``"SameStep"`` or
+``"NextStep"``; through ``gymnasium.make_vec(id, num_envs=N,
+vectorization_mode="vector_entry_point", autoreset_mode=...)``) and shown in
+``metadata["autoreset_mode"]``:
+
+- ``SAME_STEP`` (the default): an env that terminates or truncates is reset within the
+  same ``step``; the observation returned is the new episode's first, the last one is
+  in ``info["final_obs"]`` and its info in ``info["final_info"]``, each with its
+  ``_key`` mask.
+- ``NEXT_STEP`` (what CleanRL-style loops expect): the step that ends an episode
+  returns its last observation and info; the next ``step`` ignores that env's action,
+  resets it and returns the new episode's first observation, with reward 0 and
+  neither terminated nor truncated.
+
+Either way the results equal ``gymnasium.vector.SyncVectorEnv(..., autoreset_mode=...)``
+over N single envs. The time limit (``max_episode_steps``) is applied here. All the
+vehicles that reset in a step start their episodes in one batched call, each drawing
+from its own env's generator exactly as a single env would.
 """
 
 from __future__ import annotations
@@ -13,14 +26,17 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from gymnasium import spaces
+from gymnasium.error import ResetNeeded
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ..actions import action_space, check_actions
-from ..config import make_config, parse_options
+from ..config import EpisodeOptions, make_config, parse_options
 from ..task import CornerTask
+from .common import RENDER_MODES, check_render_mode, observation_space
+
+AUTORESET_MODES = (AutoresetMode.SAME_STEP, AutoresetMode.NEXT_STEP)
 
 
 def _with_masks(info: dict[str, np.ndarray], mask: np.ndarray) -> dict[str, np.ndarray]:
@@ -31,10 +47,28 @@ def _with_masks(info: dict[str, np.ndarray], mask: np.ndarray) -> dict[str, np.n
     return out
 
 
-class CornerVectorEnv(VectorEnv):
-    """``num_envs`` vehicles of ``CVRT-Corner-v0`` (or the gear variant) in one batch."""
+def _autoreset_mode(mode: AutoresetMode | str) -> AutoresetMode:
+    for m in AUTORESET_MODES:
+        if mode == m or mode == m.value:
+            return m
+    valid = [m.value for m in AUTORESET_MODES]
+    raise ValueError(f"autoreset_mode must be an AutoresetMode or one of {valid}, got {mode!r}")
 
-    metadata = {"render_modes": ["rgb_array"], "autoreset_mode": AutoresetMode.SAME_STEP}
+
+class CornerVectorEnv(VectorEnv):
+    """``num_envs`` vehicles of ``CVRT-Corner-v0`` (or the gear variant) in one batch.
+
+    Args:
+        num_envs: N, the number of vehicles.
+        max_episode_steps: the time limit in steps (None: none; ``make_vec`` passes
+            the registered 600).
+        render_mode: None or ``"rgb_array"`` (a tuple of N frames).
+        autoreset_mode: ``AutoresetMode.SAME_STEP`` (default) or ``NEXT_STEP``, or
+            their values ``"SameStep"`` / ``"NextStep"`` (see the module docstring).
+        **kwargs: the single env's constructor kwargs.
+    """
+
+    metadata = {"render_modes": RENDER_MODES, "autoreset_mode": AutoresetMode.SAME_STEP}
     action_mode = "tracks"
 
     def __init__(
@@ -42,6 +76,7 @@ class CornerVectorEnv(VectorEnv):
         num_envs: int = 1,
         max_episode_steps: int | None = None,
         render_mode: str | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.SAME_STEP,
         **kwargs: Any,
     ):
         if not (isinstance(num_envs, (int, np.integer)) and num_envs >= 1):
@@ -52,22 +87,26 @@ class CornerVectorEnv(VectorEnv):
             raise ValueError(
                 f"max_episode_steps must be None or an int >= 1, got {max_episode_steps!r}"
             )
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        check_render_mode(render_mode)
+        self.autoreset_mode = _autoreset_mode(autoreset_mode)
         self.num_envs = int(num_envs)
         self.max_episode_steps = max_episode_steps
         self.render_mode = render_mode
         self.cfg = make_config(self.action_mode, **kwargs)
         self.task = CornerTask(self.cfg, self.num_envs)
         self.single_action_space = action_space(self.cfg)
-        self.single_observation_space = spaces.Box(
-            -np.inf, np.inf, shape=(self.task.obs_dim,), dtype=np.float32
-        )
+        self.single_observation_space = observation_space(self.task.obs_dim)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self.metadata = {**self.metadata, "render_fps": round(1.0 / self.cfg.control_dt)}
+        self.metadata = {
+            **self.metadata,
+            "render_fps": round(1.0 / self.cfg.control_dt),
+            "autoreset_mode": self.autoreset_mode,
+        }
         self.rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
         self.elapsed = np.zeros(self.num_envs, dtype=np.int64)
+        self._pending = np.zeros(self.num_envs, dtype=bool)  # NEXT_STEP: reset next step
+        self._started = False
         self._paths: list[list[tuple[float, float]]] = [[] for _ in range(self.num_envs)]
         self._renderer = None
 
@@ -84,10 +123,13 @@ class CornerVectorEnv(VectorEnv):
             if s is not None:
                 self.rngs[i] = seeding.np_random(s)[0]
 
-    def _reset_one(self, i: int, opts) -> None:
-        self.task.reset_vehicle(i, self.rngs[i], opts)
-        self.elapsed[i] = 0
-        self._paths[i] = [(self.task.batch.states[i, 0], self.task.batch.states[i, 1])]
+    def _start(self, idx: np.ndarray, opts: list[EpisodeOptions]) -> None:
+        """New episodes for envs ``idx``, in one batched reset of the task."""
+        self.task.reset(idx, [self.rngs[i] for i in idx], opts)
+        self.elapsed[idx] = 0
+        states = self.task.batch.states
+        for i in idx:
+            self._paths[i] = [(states[i, 0], states[i, 1])]
 
     def reset(self, *, seed=None, options: dict | None = None):
         """Reset every env; ``seed`` int s seeds env i with s + i (as SyncVectorEnv)."""
@@ -99,8 +141,9 @@ class CornerVectorEnv(VectorEnv):
             raise ValueError(f"options list must have {self.num_envs} entries, got {len(options)}")
         self._seed(seed)
         parsed = [parse_options(o, self.cfg) for o in options]  # check all before resetting
-        for i, opts in enumerate(parsed):
-            self._reset_one(i, opts)
+        self._start(np.arange(self.num_envs), parsed)
+        self._pending[:] = False
+        self._started = True
         info = self.task.info()
         return self.task.observe(), _with_masks(info, np.ones(self.num_envs, dtype=bool))
 
@@ -110,6 +153,8 @@ class CornerVectorEnv(VectorEnv):
         return [self.task.episode(i) for i in range(self.num_envs)]
 
     def step(self, actions):
+        if not self._started:
+            raise ResetNeeded(f"{type(self).__name__}: call reset() before step()")
         a = check_actions(actions, self.cfg, self.num_envs, single=False)
         obs, reward, terminated = self.task.step(a)
         self.elapsed += 1
@@ -118,27 +163,47 @@ class CornerVectorEnv(VectorEnv):
         else:
             # as gymnasium's TimeLimit: truncated at the limit even if it also terminated
             truncated = self.elapsed >= self.max_episode_steps
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            return self._next_step_autoreset(obs, reward, terminated, truncated)
+        return self._same_step_autoreset(obs, reward, terminated, truncated)
+
+    def _same_step_autoreset(self, obs, reward, terminated, truncated):
         info = self.task.info()
         all_envs = np.ones(self.num_envs, dtype=bool)
         done = terminated | truncated
-        if self.render_mode is not None:
-            for i in range(self.num_envs):
-                self._paths[i].append((info["x"][i], info["y"][i]))
+        self._record_paths(info)
         if not done.any():
             return obs, reward, terminated, truncated, _with_masks(info, all_envs)
+        idx = np.flatnonzero(done)
         final_obs = np.full(self.num_envs, None, dtype=object)
-        for i in np.flatnonzero(done):
+        for i in idx:
             final_obs[i] = obs[i]
-        final_info = _with_masks({k: v.copy() for k, v in info.items()}, done)
-        opts = parse_options(None, self.cfg)
-        for i in np.flatnonzero(done):
-            self._reset_one(int(i), opts)
-        obs = obs.copy()
-        obs[done] = self.task.observe(done)
+        final_info = _with_masks(info, done)
+        self._start(idx, [EpisodeOptions()] * idx.size)
         out = _with_masks(self.task.info(), all_envs)
         out["final_obs"], out["_final_obs"] = final_obs, done.copy()
         out["final_info"], out["_final_info"] = final_info, done.copy()
-        return obs, reward, terminated, truncated, out
+        return self.task.observe(), reward, terminated, truncated, out
+
+    def _next_step_autoreset(self, obs, reward, terminated, truncated):
+        pending = self._pending
+        if pending.any():  # these envs ended last step: this step resets them instead
+            idx = np.flatnonzero(pending)
+            self._start(idx, [EpisodeOptions()] * idx.size)
+            obs = self.task.observe()
+            reward = np.where(pending, 0.0, reward)
+            terminated = terminated & ~pending
+            truncated = truncated & ~pending
+        info = self.task.info()
+        self._record_paths(info, ~pending)
+        self._pending = terminated | truncated
+        return obs, reward, terminated, truncated, _with_masks(info, np.ones(self.num_envs, bool))
+
+    def _record_paths(self, info: dict, which: np.ndarray | None = None) -> None:
+        if self.render_mode is None:
+            return
+        for i in range(self.num_envs) if which is None else np.flatnonzero(which):
+            self._paths[i].append((info["x"][i], info["y"][i]))
 
     def render(self):
         """A tuple of ``num_envs`` top-down frames (``render_mode="rgb_array"``)."""

@@ -10,7 +10,6 @@ from .parameters import (
     SuspensionParams,
     TrackParams,
     VehicleParams,
-    differential_speeds,
     gear_table,
     validate,
 )
@@ -27,7 +26,6 @@ __all__ = [
     "TrackParams",
     "VehicleBatch",
     "VehicleParams",
-    "differential_speeds",
     "gear_table",
     "layout",
     "settled_state",

@@ -13,9 +13,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..actions import differential_speeds  # the gear's controlled differential
 from . import layout as L
 from .friction import FrictionMap
-from .parameters import VehicleParams, differential_speeds, gear_table
+from .parameters import VehicleParams, gear_table
 from .simulator import VehicleBatch, derivative, settled_state
 
 

@@ -1,0 +1,288 @@
+"""The task's rules as pure functions, each on hand-built states (no env): loss of
+control, course tracking, the reward's terms, the step's outcome, episode sampling,
+the batched friction maps and settled starts, and the episode state's row update."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from tracked_env import course as C
+from tracked_env.config import EpisodeOptions, FrictionConfig, make_config
+from tracked_env.events import loss_of_control
+from tracked_env.physics import FrictionMap, gear_table, settled_state
+from tracked_env.physics import layout as L
+from tracked_env.task import (
+    RewardTerms,
+    initial_state,
+    judge_step,
+    reward_terms,
+    sample_episode,
+    track_course,
+    with_rows,
+)
+from tracked_env.task.episode import Settler
+from tracked_env.terrain import draw_friction, friction_map, friction_maps
+
+CFG = make_config("tracks")
+EV = CFG.events
+
+
+def vehicles(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """n vehicles at rest, level, every station loaded, status OK."""
+    states = np.tile(settled_state(0.0), (n, 1))
+    outputs = np.zeros((n, L.NOUT))
+    outputs[:, L.MIN_SIDE_LOAD] = 3.0e4
+    return states, outputs
+
+
+# ---------------------------------------------------------------- loss of control
+
+
+def test_loss_of_control_kinds_and_thresholds():
+    """Row by row: in control; spin-out just past the side-slip limit above the
+    minimum speed; the same slip below it (not a spin-out); rollover by roll, by pitch,
+    by an unloaded side; road departure just past the edge; numerical."""
+    s, o = vehicles(9)
+    s[:, L.U] = 5.0
+    eps = 1e-9
+    o[0, L.PEAK_SIDE_SLIP] = EV.spin_out_side_slip - eps
+    o[1, L.PEAK_SIDE_SLIP] = EV.spin_out_side_slip + eps
+    o[2, L.PEAK_SIDE_SLIP] = EV.spin_out_side_slip + 0.3
+    s[2, L.U] = 0.99 * EV.spin_out_min_speed
+    o[3, L.PEAK_ROLL] = EV.rollover_roll + eps
+    o[4, L.PEAK_PITCH] = EV.rollover_pitch + eps
+    o[5, L.MIN_SIDE_LOAD] = 0.0
+    lateral = np.zeros(9)
+    lateral[6] = -(3.5 + eps)
+    lateral[0] = 3.5  # on the edge is on the road
+    o[7, L.STATUS] = L.STATUS_NONFINITE
+    o[8, L.STATUS] = L.STATUS_RUNAWAY
+    o[8, L.PEAK_ROLL] = 1.0  # numerical outranks rollover
+    kinds = loss_of_control(s, o, lateral, EV, road_half_width=3.5)
+    assert list(kinds) == [
+        None,
+        "spin_out",
+        None,
+        "rollover",
+        "rollover",
+        "rollover",
+        "road_departure",
+        "numerical",
+        "numerical",
+    ]
+    # open ground: no road to leave
+    assert loss_of_control(s[6:7], o[6:7], lateral[6:7], EV, None)[0] is None
+
+
+# ---------------------------------------------------------------- course tracking
+
+
+def test_track_course_on_the_straight_the_arc_and_open_ground():
+    """A 20 m approach, 10 m radius left corner of 90 deg, 25 m exit. Vehicle 0 on the
+    approach (x 12, y 0.5, yaw 0.1); vehicle 1 on the arc at 45 deg turned, 1 m
+    outside (radius 11); vehicle 2 on the exit, 2 m right of it."""
+    row = C.make_course(20.0, 10.0, math.pi / 2, 1, 25.0, 7.0)
+    courses = np.tile(row, (3, 1))
+    s, _ = vehicles(3)
+    a = math.pi / 4
+    s[0, [L.X, L.Y, L.PSI]] = 12.0, 0.5, 0.1
+    s[1, [L.X, L.Y, L.PSI]] = 20.0 + 11.0 * math.sin(a), 10.0 - 11.0 * math.cos(a), a
+    s[2, [L.X, L.Y, L.PSI]] = 20.0 + 10.0 + 2.0, 10.0 + 5.0, math.pi / 2
+    preview = np.array([5.0, 10.0])
+    t = track_course(courses, s, preview, open_ground=False)
+    arc = 10.0 * math.pi / 2
+    np.testing.assert_allclose(t.progress, [12.0, 20.0 + 10.0 * a, 20.0 + arc + 5.0], rtol=1e-12)
+    np.testing.assert_allclose(t.lateral_error, [0.5, -1.0, -2.0], atol=1e-12)
+    np.testing.assert_allclose(t.heading_error, [0.1, 0.0, 0.0], atol=1e-12)
+    # 5 and 10 m ahead of s = 12: still straight (17 m), in the corner (22 m); of
+    # s = 27.9 on the arc (which ends at 35.7 m): in it (32.9 m), on the exit (37.9 m)
+    np.testing.assert_array_equal(t.curvature[0], [0.0, 0.1])
+    np.testing.assert_array_equal(t.curvature[1], [0.1, 0.0])
+    np.testing.assert_array_equal(t.curvature[2], [0.0, 0.0])
+    s[0, L.PSI] = 3 * math.pi + 0.2  # wrapped into [-pi, pi)
+    o = track_course(courses, s, preview, open_ground=True)
+    np.testing.assert_array_equal(o.progress, s[:, L.X])
+    np.testing.assert_array_equal(o.lateral_error, s[:, L.Y])
+    assert o.heading_error[0] == pytest.approx(-math.pi + 0.2, abs=1e-12)
+    assert not o.curvature.any()
+
+
+# ---------------------------------------------------------------- reward
+
+
+def test_reward_terms_by_hand():
+    """w_p 0.1/m x 2 m gained; -0.5 (e/half width)^2 dt at e = half width, dt 0.1 s;
+    -10 on the first loss; +10 on the finish; the reward is their sum."""
+    t = reward_terms(
+        progress_gain=np.array([2.0, 0.0, 0.0]),
+        lateral_error=np.array([0.0, -3.5, 1.75]),
+        first_loss=np.array([False, True, False]),
+        finished=np.array([False, False, True]),
+        cfg=CFG,
+    )
+    np.testing.assert_allclose(t.progress, [0.2, 0.0, 0.0], rtol=1e-15)
+    np.testing.assert_allclose(t.lateral, [0.0, -0.05, -0.0125], rtol=1e-15)
+    np.testing.assert_array_equal(t.loss_of_control, [0.0, -10.0, 0.0])
+    np.testing.assert_array_equal(t.finish, [0.0, 0.0, 10.0])
+    np.testing.assert_allclose(t.total(), [0.2, -10.05, 9.9875], rtol=1e-15)
+    assert set(t.as_info()) == {
+        "reward_progress",
+        "reward_lateral",
+        "reward_loss_of_control",
+        "reward_finish",
+    }
+    open_cfg = make_config("tracks", course="open", reward_lateral=3.0)
+    zero = np.zeros(1, dtype=bool)
+    assert reward_terms(np.zeros(1), np.array([9.0]), zero, zero, open_cfg).lateral[0] == 0.0
+
+
+# ---------------------------------------------------------------- outcome
+
+
+def test_judge_step():
+    """Row 0 loses control for the first time; row 1 again (no second penalty); row 2
+    reaches the end in control (success); row 3 reaches it after a loss (no success)."""
+    courses = np.tile(C.make_course(20.0, 10.0, 1.0, 1, 25.0, 7.0), (4, 1))
+    end = float(C.course_length(courses[0]))
+    loc = np.array(["spin_out", "rollover", None, None], dtype=object)
+    had = np.array([False, True, False, True])
+    progress = np.array([10.0, 30.0, end, end + 1.0])
+    out = judge_step(loc, had, progress, courses, CFG)
+    np.testing.assert_array_equal(out.first_loss, [True, False, False, False])
+    np.testing.assert_array_equal(out.had_loss, [True, True, False, True])
+    np.testing.assert_array_equal(out.is_success, [False, False, True, False])
+    np.testing.assert_array_equal(out.terminated, [True, True, True, True])
+    going_on = make_config("tracks", terminate_on_loss_of_control=False)
+    loc2 = np.array(["spin_out", "numerical", None, None], dtype=object)
+    out = judge_step(loc2, had, progress - 100.0, courses, going_on)
+    np.testing.assert_array_equal(out.terminated, [False, True, False, False])  # numerical ends
+    on_open = judge_step(loc2, had, progress + 1e3, courses, make_config("tracks", course="open"))
+    assert not on_open.is_success.any()  # open ground has no end
+
+
+# ---------------------------------------------------------------- episode start
+
+
+def test_sample_episode_draws_the_same_stream_whatever_is_overridden():
+    """Each env's generator makes the same draws in the same order with or without
+    overrides; the overrides replace the drawn values."""
+    cfg = make_config("gear")
+    plain = EpisodeOptions()
+    forced = EpisodeOptions(
+        friction=FrictionMap.uniform(0.5),
+        initial_speed=3.0,
+        gear=6,
+        corner_radius=12.0,
+        corner_angle=1.0,
+        corner_direction=-1,
+    )
+    r1, r2 = np.random.default_rng(5), np.random.default_rng(5)
+    a = sample_episode([r1], [plain], cfg)
+    b = sample_episode([r2], [forced], cfg)
+    assert r1.random() == r2.random()  # the streams are in step afterwards
+    assert b.courses[0, C.RADIUS] == 12.0 and b.courses[0, C.ANGLE] == 1.0
+    assert b.courses[0, C.DIRECTION] == -1 and b.speed[0] == 3.0 and b.gear[0] == 6
+    assert b.friction_overrides[0] is forced.friction
+    assert a.friction_draws[0]["mu"] == b.friction_draws[0]["mu"]
+    assert cfg.course.corner_radius[0] <= a.courses[0, C.RADIUS] <= cfg.course.corner_radius[1]
+
+
+def test_sample_episode_batch_equals_one_at_a_time():
+    cfg = make_config("gear", friction=("patch", "split", "step", "uniform"))
+    opts = [EpisodeOptions(), EpisodeOptions(initial_speed=9.0), EpisodeOptions(gear=2)]
+    batch = sample_episode([np.random.default_rng(s) for s in (1, 2, 3)], opts, cfg)
+    for j, s in enumerate((1, 2, 3)):
+        one = sample_episode([np.random.default_rng(s)], [opts[j]], cfg)
+        np.testing.assert_array_equal(batch.courses[j], one.courses[0])
+        assert (batch.speed[j], batch.gear[j], batch.throttle[j]) == (
+            one.speed[0],
+            one.gear[0],
+            one.throttle[0],
+        )
+
+
+def test_initial_gear_is_the_lowest_that_reaches_the_speed():
+    cfg = make_config("gear")
+    top = [g.max_speed for g in gear_table()]
+    speeds = [0.5 * top[0], top[2] + 0.01, 100.0]
+    opts = [EpisodeOptions(initial_speed=v) for v in speeds]
+    e = sample_episode([np.random.default_rng(0)] * 3, opts, cfg)
+    np.testing.assert_array_equal(e.gear, [1, 4, 7])
+    np.testing.assert_allclose(e.throttle, [0.5, (top[2] + 0.01) / top[3], 1.0], rtol=1e-15)
+    tracks = sample_episode([np.random.default_rng(0)], [EpisodeOptions()], CFG)
+    assert tracks.gear[0] == 3 and tracks.throttle[0] == 0.0  # unused in tracks mode
+
+
+def test_settled_starts_equal_settled_state():
+    settler = Settler(CFG.vehicle)
+    assert settler.batched  # the settled state varies with speed only in u and the belts
+    speeds = np.array([0.0, 2.5, 7.9])
+    for row, v in zip(settler.states(speeds), speeds, strict=True):
+        np.testing.assert_array_equal(row, settled_state(v, params=CFG.vehicle))
+
+
+def _reference_map(draw, fcfg, course):
+    """The obvious per-episode map: the scenario's field sampled by from_function."""
+    fmap, desc = friction_map(draw, fcfg, course)  # the descriptions and the grid layout
+    if draw["scenario"] == "uniform":
+        return fmap, desc
+
+    def mu_xy(x, y):
+        xs, ys = np.broadcast_arrays(x, y)
+        s, e = np.empty(xs.size), np.empty(xs.size)
+        C.project_points(course, xs.ravel().copy(), ys.ravel().copy(), s, e)
+        sc, mu, low = draw["scenario"], draw["mu"], draw["low_mu"]
+        if sc == "patch":
+            m = np.where((s >= desc["start_m"]) & (s < desc["start_m"] + desc["length_m"]), low, mu)
+        elif sc == "split":
+            side = 1 if desc["slippery_side"] == "left" else -1
+            m = np.where(side * e > 0.0, low, mu)
+        else:
+            m = np.where(s < desc["at_m"], desc["before_mu"], desc["after_mu"])
+        return m.reshape(xs.shape)
+
+    x0, x1, y0, y1 = fmap.extent
+    return FrictionMap.from_function(mu_xy, (x0, x1 - 1e-9), (y0, y1 - 1e-9), fmap.cell), desc
+
+
+def test_batched_friction_maps_equal_the_per_episode_maps():
+    """terrain.friction_maps (one projection for every course grid) gives, bit for bit,
+    the maps of sampling each scenario's field cell by cell."""
+    fcfg = FrictionConfig(weights=(0.1, 0.3, 0.3, 0.3), cell=0.7)
+    rng = np.random.default_rng(11)
+    draws = [draw_friction(rng, fcfg) for _ in range(12)]
+    assert {d["scenario"] for d in draws} == {"uniform", "patch", "split", "step"}
+    courses = np.array(
+        [
+            C.make_course(20.0, rng.uniform(8, 40), rng.uniform(0.8, 2.0), d, 25.0, 7.0)
+            for d in (1, -1) * 6
+        ]
+    )
+    maps = friction_maps(draws, [fcfg] * 12, courses)
+    for (fmap, desc), draw, course in zip(maps, draws, courses, strict=True):
+        ref, ref_desc = _reference_map(draw, fcfg, course)
+        assert desc == ref_desc
+        np.testing.assert_array_equal(fmap.grid, ref.grid)
+        np.testing.assert_array_equal(fmap.meta, ref.meta)
+    opened = friction_maps(draws, [fcfg] * 12, None)  # open ground: its own layouts
+    assert [d for _, d in opened] == [friction_map(d, fcfg, None)[1] for d in draws]
+
+
+# ---------------------------------------------------------------- episode state
+
+
+def test_with_rows_replaces_only_those_rows_and_leaves_the_old_state():
+    old = initial_state(4, 2, 7.0)
+    new_rows = initial_state(2, 2, 7.0)._replace(
+        progress=np.array([5.0, 6.0]),
+        gear=np.array([1, 7]),
+        reward=RewardTerms(*(np.ones(2) for _ in RewardTerms._fields)),
+    )
+    new = with_rows(old, np.array([1, 3]), new_rows)
+    np.testing.assert_array_equal(new.progress, [0.0, 5.0, 0.0, 6.0])
+    np.testing.assert_array_equal(new.gear, [3, 1, 3, 7])
+    np.testing.assert_array_equal(new.reward.finish, [0.0, 1.0, 0.0, 1.0])
+    assert not old.progress.any() and not old.reward.finish.any()  # untouched

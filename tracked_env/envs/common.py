@@ -1,0 +1,46 @@
+"""What the env adapters share: the render-mode check, the observation space and the
+split of a batch ``info`` into one dict per env."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+RENDER_MODES = ["rgb_array"]
+#: Batch ``info`` entries that are not per-env quantities (the autoreset's).
+AUTORESET_KEYS = ("final_obs", "final_info")
+
+
+def check_render_mode(render_mode: str | None, modes: Sequence[str] = RENDER_MODES) -> None:
+    """Raise ``ValueError`` unless ``render_mode`` is None or one of ``modes``."""
+    if render_mode is not None and render_mode not in modes:
+        raise ValueError(
+            f"render_mode must be None or one of {list(modes)} "
+            f"('human' comes through gymnasium.make), got {render_mode!r}"
+        )
+
+
+def observation_space(dim: int) -> spaces.Box:
+    """The float32 observation Box of ``dim`` entries (scaled quantities, unbounded)."""
+    return spaces.Box(-np.inf, np.inf, shape=(dim,), dtype=np.float32)
+
+
+def info_rows(info: dict[str, Any], indices: Iterable[int]) -> list[dict[str, Any]]:
+    """One dict per env ``indices`` from a batch ``info`` (dict of arrays), without the
+    ``_key`` masks and the autoreset entries.
+
+    Scalars become Python ``float`` / ``bool`` (``tolist``), strings and None stay,
+    per-env arrays ((k,) entries such as ``track_speed``) stay NumPy arrays.
+    """
+    indices = list(indices)
+    keys = [k for k in info if not k.startswith("_") and k not in AUTORESET_KEYS]
+    cols = []
+    for k in keys:
+        v = info[k]
+        cols.append(
+            [v[i] for i in indices] if v.ndim > 1 or v.dtype == object else v[indices].tolist()
+        )
+    return [dict(zip(keys, vals, strict=True)) for vals in zip(*cols, strict=True)]

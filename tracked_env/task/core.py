@@ -1,0 +1,135 @@
+"""The corner task over a batch of N vehicles: the one core behind every env adapter.
+
+:class:`CornerTask` owns the :class:`~tracked_env.physics.VehicleBatch` and the
+:class:`~tracked_env.task.state.EpisodeState`, the only two mutable things of the task;
+each rule is a pure function of its own module, and :meth:`CornerTask.step` narrates
+them in order.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from .. import course as C
+from ..actions import command
+from ..config import EnvConfig, EpisodeOptions
+from ..events import loss_of_control
+from ..physics import VehicleBatch
+from ..terrain import friction_maps
+from .episode import Settler, sample_episode
+from .info import batch_info
+from .observation import observation_rows, observe
+from .outcome import judge_step
+from .reward import RewardTerms, reward_terms
+from .state import EpisodeState, initial_state, objects, with_rows
+from .tracking import track_course
+
+
+class CornerTask:
+    """N vehicles on their own courses; reset any subset, step all together."""
+
+    def __init__(self, cfg: EnvConfig, n: int):
+        self.cfg = cfg
+        self.n = n
+        self.batch = VehicleBatch(n, cfg.vehicle, control_dt=cfg.control_dt)
+        self.open = cfg.course.kind == "open"
+        self.half_width = None if self.open else 0.5 * cfg.course.road_width
+        self.preview = np.asarray(cfg.preview_distances, dtype=np.float64)
+        self.rows = observation_rows(cfg)
+        self.obs_dim = len(self.rows)
+        self.settler = Settler(cfg.vehicle)
+        self.state: EpisodeState = initial_state(n, self.preview.size, cfg.course.road_width)
+
+    def reset(
+        self,
+        idx: Sequence[int] | np.ndarray,
+        rngs: Sequence[np.random.Generator],
+        options: Sequence[EpisodeOptions],
+    ) -> None:
+        """Start new episodes for vehicles ``idx``: vehicle ``idx[j]`` draws from
+        ``rngs[j]`` with overrides ``options[j]``, and starts settled, straight ahead."""
+        idx = np.asarray(idx, dtype=np.int64)
+        start = sample_episode(rngs, options, self.cfg)
+        maps = friction_maps(
+            start.friction_draws, start.friction_configs, None if self.open else start.courses
+        )
+        maps = [
+            d if m is None else (m, {"scenario": "custom"})
+            for m, d in zip(start.friction_overrides, maps, strict=True)
+        ]
+        states = self.settler.states(start.speed)
+        for j, i in enumerate(idx):
+            self.batch.set_map(int(i), maps[j][0])
+            self.batch.reset(int(i), states[j])
+            self.batch.refresh(int(i))
+        where = track_course(start.courses, self.batch.states[idx], self.preview, self.open)
+        k = idx.size
+        fresh = EpisodeState(
+            courses=start.courses,
+            progress=where.progress,
+            lateral_error=where.lateral_error,
+            heading_error=where.heading_error,
+            curvature=where.curvature,
+            gear=start.gear,
+            steer=np.zeros(k, dtype=np.int64),
+            throttle=start.throttle,
+            loss_of_control=np.full(k, None, dtype=object),
+            had_loss=np.zeros(k, dtype=bool),
+            is_success=np.zeros(k, dtype=bool),
+            reward=RewardTerms.zeros(k),
+            friction=objects([d for _, d in maps]),
+        )
+        self.state = with_rows(self.state, idx, fresh)
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Advance all vehicles one control step under checked ``actions``.
+
+        Returns (obs (N, D) float32, reward (N,), terminated (N,) bool); the step's
+        events and reward terms are in :attr:`state` (and so in :meth:`info`).
+        """
+        cfg, ep = self.cfg, self.state
+        cmd = command(actions, cfg)
+        out = self.batch.step(cmd.belts, raise_on_blowup=False)
+        where = track_course(ep.courses, self.batch.states, self.preview, self.open)
+        loc = loss_of_control(
+            self.batch.states, out, where.lateral_error, cfg.events, self.half_width
+        )
+        end = judge_step(loc, ep.had_loss, where.progress, ep.courses, cfg)
+        terms = reward_terms(
+            where.progress - ep.progress, where.lateral_error, end.first_loss, end.is_success, cfg
+        )
+        self.state = ep._replace(
+            **where._asdict(),
+            gear=ep.gear if cmd.gear is None else cmd.gear,
+            steer=ep.steer if cmd.steer is None else cmd.steer,
+            throttle=ep.throttle if cmd.throttle is None else cmd.throttle,
+            loss_of_control=loc,
+            had_loss=end.had_loss,
+            is_success=end.is_success,
+            reward=terms,
+        )
+        return self.observe(), terms.total(), end.terminated
+
+    def observe(self) -> np.ndarray:
+        """Observations (N, D) float32 (the rows of :func:`observation_rows`)."""
+        return observe(self.rows, self.batch.states, self.batch.outputs, self.state)
+
+    def info(self) -> dict[str, np.ndarray]:
+        """The ``info`` entries of every vehicle, as arrays over the batch (SI, rad)."""
+        return batch_info(self.batch.states, self.batch.outputs, self.batch.sim_time, self.state)
+
+    def episode(self, i: int) -> dict:
+        """Vehicle ``i``'s episode conditions (course geometry, friction scenario)."""
+        c = self.state.courses[i]
+        course = {"kind": self.cfg.course.kind}
+        if not self.open:
+            course.update(
+                corner_radius=float(c[C.RADIUS]),
+                corner_angle=float(c[C.ANGLE]),
+                corner_direction="left" if c[C.DIRECTION] > 0 else "right",
+                length=float(C.course_length(c)),
+                road_width=float(c[C.WIDTH]),
+            )
+        return {"course": course, "friction": dict(self.state.friction[i])}

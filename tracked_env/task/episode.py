@@ -1,0 +1,111 @@
+"""How an episode starts: the per-episode draws (course, friction, speed, gear) of the
+vehicles that reset, and their settled start states.
+
+Each env has its own random generator and makes the same draws in the same order
+whatever is overridden (radius, angle, direction, friction, speed), so options never
+shift the random stream of later episodes. The draws are per env (one generator
+each); everything built from them is vectorised over the resetting vehicles.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from .. import course as C
+from ..actions import gear_arrays
+from ..config import EnvConfig, EpisodeOptions, FrictionConfig
+from ..physics import FrictionMap, VehicleParams, settled_state
+from ..physics import layout as L
+from ..terrain import draw_friction
+
+
+class EpisodeStart(NamedTuple):
+    """The start of k episodes (leading axis k)."""
+
+    courses: np.ndarray  # (k, NCOURSE) course rows
+    speed: np.ndarray  # (k,) [m/s] initial speed, straight ahead
+    gear: np.ndarray  # (k,) int 1..7 (3 in tracks mode)
+    throttle: np.ndarray  # (k,) fraction of the gear's maximum speed (0 in tracks mode)
+    friction_draws: list[dict]  # terrain.draw_friction's numbers, one per episode
+    friction_configs: list[FrictionConfig]  # the scenarios each was drawn from
+    friction_overrides: list[FrictionMap | None]  # a map given in the options, or None
+
+
+def sample_episode(
+    rngs: Sequence[np.random.Generator], options: Sequence[EpisodeOptions], cfg: EnvConfig
+) -> EpisodeStart:
+    """Draw k episodes, episode j from ``rngs[j]`` with overrides ``options[j]``."""
+    cc = cfg.course
+    rows, speeds, draws, fcfgs, fmaps = [], [], [], [], []
+    for rng, opts in zip(rngs, options, strict=True):
+        # every sample is drawn even when overridden: same stream, same later episodes
+        radius = rng.uniform(*cc.corner_radius)
+        angle = rng.uniform(*cc.corner_angle)
+        direction = cc.corner_direction or (1 if rng.random() < 0.5 else -1)
+        fr = opts.friction
+        fcfg = fr if isinstance(fr, FrictionConfig) else cfg.friction
+        draws.append(draw_friction(rng, fcfg))
+        speed = float(rng.uniform(*cfg.initial_speed))
+        rows.append(
+            (
+                cc.approach_length,
+                radius if opts.corner_radius is None else opts.corner_radius,
+                angle if opts.corner_angle is None else opts.corner_angle,
+                direction if opts.corner_direction is None else opts.corner_direction,
+                cc.exit_length,
+                cc.road_width,
+            )
+        )
+        speeds.append(speed if opts.initial_speed is None else opts.initial_speed)
+        fcfgs.append(fcfg)
+        fmaps.append(fr if isinstance(fr, FrictionMap) else None)
+    courses = np.array(rows, dtype=np.float64).reshape(-1, C.NCOURSE)
+    speed = np.array(speeds, dtype=np.float64)
+    gear, throttle = initial_gear(speed, [o.gear for o in options], cfg)
+    return EpisodeStart(courses, speed, gear, throttle, draws, fcfgs, fmaps)
+
+
+def initial_gear(
+    speed: np.ndarray, chosen: Sequence[int | None], cfg: EnvConfig
+) -> tuple[np.ndarray, np.ndarray]:
+    """Gear (k,) and throttle (k,) at the start: in gear mode the chosen gear, else the
+    lowest that reaches the speed (7 if none does), with the throttle that holds the
+    speed (at most 1); tracks mode: gear 3, throttle 0 (neither is used)."""
+    k = speed.size
+    if cfg.action_mode != "gear":
+        return np.full(k, 3, dtype=np.int64), np.zeros(k)
+    top, _ = gear_arrays(cfg.third_gear_ratio)
+    fits = top[None, :] >= speed[:, None]
+    lowest = np.where(fits.any(axis=1), fits.argmax(axis=1) + 1, 7)
+    gear = np.array([lo if g is None else g for lo, g in zip(lowest, chosen, strict=True)])
+    gear = gear.astype(np.int64).reshape(k)
+    return gear, np.minimum(1.0, speed / top[gear - 1])
+
+
+class Settler:
+    """Settled start states (on the suspension, straight ahead at a speed) of a vehicle.
+
+    :func:`~tracked_env.physics.settled_state` depends on the speed only through the
+    forward velocity and the belt speeds; that is checked once here, and then a batch
+    of start states is that state with those entries set. (Should the physics ever
+    make it depend on the speed otherwise, each state is computed on its own.)
+    """
+
+    def __init__(self, params: VehicleParams):
+        self.params = params
+        self.base = settled_state(0.0, params=params)
+        moved = settled_state(1.0, params=params) != self.base
+        self.batched = set(np.flatnonzero(moved)) <= {L.U, L.BELT_L, L.BELT_R}
+
+    def states(self, speed: np.ndarray) -> np.ndarray:
+        """(k, NX) settled states at speeds (k,) [m/s]."""
+        if not self.batched:
+            return np.array([settled_state(float(v), params=self.params) for v in speed])
+        out = np.tile(self.base, (speed.size, 1))
+        out[:, L.U] = speed
+        out[:, L.BELT_L] = speed
+        out[:, L.BELT_R] = speed
+        return out

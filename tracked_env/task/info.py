@@ -1,0 +1,45 @@
+"""The ``info`` of every vehicle, as arrays over the batch (SI units, radians).
+
+Names and shapes as DESIGN.md section 3 lists them; the adapters split the arrays
+into one dict per env (``tracked_env.envs.common.info_rows``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..physics import layout as L
+from .state import EpisodeState
+
+
+def batch_info(
+    states: np.ndarray, outputs: np.ndarray, sim_time: np.ndarray, ep: EpisodeState
+) -> dict[str, np.ndarray]:
+    """The ``info`` entries of N vehicles: fresh arrays, leading axis N."""
+    s, o = states, outputs
+    info = {
+        "x": s[:, L.X].copy(),
+        "y": s[:, L.Y].copy(),
+        "z": s[:, L.Z].copy(),
+        "yaw": s[:, L.PSI].copy(),
+        "roll": s[:, L.PHI].copy(),
+        "pitch": s[:, L.THETA].copy(),
+        "u": s[:, L.U].copy(),
+        "v": s[:, L.V].copy(),
+        "yaw_rate": s[:, L.R].copy(),
+        "speed": np.hypot(s[:, L.U], s[:, L.V]),
+        "side_slip": o[:, L.SIDE_SLIP].copy(),
+        "lat_accel": o[:, L.LAT_ACCEL].copy(),
+        "track_speed": s[:, L.BELTS].copy(),
+        "track_slip": o[:, L.TRACK_SLIP].copy(),
+        "station_forces": o[:, L.STATION_FORCES].copy(),
+        "friction_under_tracks": o[:, L.TRACK_MU].copy(),
+        "progress": ep.progress.copy(),
+        "lateral_error": ep.lateral_error.copy(),
+        "sim_time": sim_time.copy(),
+        "loss_of_control": ep.loss_of_control.copy(),
+        "is_success": ep.is_success.copy(),
+        "cost": (ep.loss_of_control != None).astype(np.float64),  # noqa: E711 (str/None)
+    }
+    info.update(ep.reward.as_info())
+    return info

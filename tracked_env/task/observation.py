@@ -1,0 +1,137 @@
+"""What the agent sees: the observation as one table of rows.
+
+Each row names an entry, its unit, its scale (observation = quantity / scale) and how
+to read it, and holds the getter that reads it from the vehicle states, the kernel
+outputs and the episode state. :func:`observe` builds the observation from the rows,
+and the env docstring and the README table are printed from the same rows
+(``tracked_env.envs.docs.observation_markdown``), so the two cannot drift apart.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from functools import partial
+from typing import NamedTuple
+
+import numpy as np
+
+from ..actions import belt_scale
+from ..config import EnvConfig
+from ..physics import layout as L
+from .state import EpisodeState
+
+#: getter(states (N, NX), outputs (N, NOUT), episode state) -> (N,) quantity in SI units
+Getter = Callable[[np.ndarray, np.ndarray, EpisodeState], np.ndarray]
+
+
+class ObsRow(NamedTuple):
+    """One observation entry."""
+
+    name: str
+    unit: str
+    scale: float  # observation = quantity / scale
+    meaning: str  # how to read it (sign conventions, where it comes from)
+    get: Getter
+
+
+# Getters are partials of module functions (not lambdas), so an env pickles.
+def _state_entry(i: int, s: np.ndarray, o: np.ndarray, ep: EpisodeState) -> np.ndarray:
+    return s[:, i]
+
+
+def _output_entry(i: int, s: np.ndarray, o: np.ndarray, ep: EpisodeState) -> np.ndarray:
+    return o[:, i]
+
+
+def _episode_entry(name: str, s: np.ndarray, o: np.ndarray, ep: EpisodeState) -> np.ndarray:
+    return getattr(ep, name).astype(float)
+
+
+def _curvature_entry(k: int, s: np.ndarray, o: np.ndarray, ep: EpisodeState) -> np.ndarray:
+    return ep.curvature[:, k]
+
+
+def _state(i: int) -> Getter:
+    return partial(_state_entry, i)
+
+
+def _output(i: int) -> Getter:
+    return partial(_output_entry, i)
+
+
+def _episode(name: str) -> Getter:
+    return partial(_episode_entry, name)
+
+
+def observation_rows(cfg: EnvConfig) -> tuple[ObsRow, ...]:
+    """The rows of an env with config ``cfg``, in observation order."""
+    half_width = 0.5 * cfg.course.road_width
+    belts = belt_scale(cfg)
+    rows = [
+        ObsRow("u", "m/s", 10.0, "body-x (forward) velocity", _state(L.U)),
+        ObsRow("v", "m/s", 2.0, "body-y (left) velocity", _state(L.V)),
+        ObsRow("yaw_rate", "rad/s", 1.0, "anticlockwise + (ISO 8855)", _state(L.R)),
+        ObsRow("side_slip", "rad", 1.0, "velocity's angle from the heading", _output(L.SIDE_SLIP)),
+        ObsRow("roll", "rad", 0.1, "right side down +", _state(L.PHI)),
+        ObsRow("roll_rate", "rad/s", 1.0, "body-x angular velocity", _state(L.P)),
+        ObsRow("pitch", "rad", 0.1, "nose down +", _state(L.THETA)),
+        ObsRow("pitch_rate", "rad/s", 1.0, "body-y angular velocity", _state(L.Q)),
+        ObsRow("lat_accel", "m/s^2", 9.81, "body-y acceleration, left +", _output(L.LAT_ACCEL)),
+        ObsRow("track_slip_left", "-", 1.0, "left track's longitudinal slip", _output(L.SLIP_L)),
+        ObsRow("track_slip_right", "-", 1.0, "right track's longitudinal slip", _output(L.SLIP_R)),
+        ObsRow("track_speed_left", "m/s", belts, "left belt speed (sprocket)", _state(L.BELT_L)),
+        ObsRow("track_speed_right", "m/s", belts, "right belt speed", _state(L.BELT_R)),
+        ObsRow(
+            "lateral_error",
+            "m",
+            half_width,
+            "left of the centreline + (x half the road width)",
+            _episode("lateral_error"),
+        ),
+        ObsRow(
+            "heading_error",
+            "rad",
+            1.0,
+            "heading minus the centreline's",
+            _episode("heading_error"),
+        ),
+    ]
+    for k, d in enumerate(cfg.preview_distances):
+        rows.append(
+            ObsRow(
+                f"curvature_{d:g}m",
+                "1/m",
+                CURVATURE_SCALE,
+                f"centreline curvature {d:g} m ahead, left turn +",
+                partial(_curvature_entry, k),
+            )
+        )
+    if cfg.action_mode == "gear":
+        rows += [
+            ObsRow("gear", "-", 1.0, "engaged gear 1..7", _episode("gear")),
+            ObsRow("steer", "-", 1.0, "+1 left, 0, -1 right", _episode("steer")),
+            ObsRow("throttle", "-", 1.0, "fraction of the gear's top speed", _episode("throttle")),
+        ]
+    if cfg.observe_friction:
+        rows += [
+            ObsRow("friction_left", "-", 1.0, "mean mu under the left track", _output(L.MU_L)),
+            ObsRow("friction_right", "-", 1.0, "mean mu under the right track", _output(L.MU_R)),
+        ]
+    return tuple(rows)
+
+
+#: [1/m] scale of the curvature preview entries (a 10 m radius reads 1).
+CURVATURE_SCALE = 0.1
+
+
+def observation_table(cfg: EnvConfig) -> list[tuple[str, str, float]]:
+    """(name, unit, scale) of every observation entry of an env with config ``cfg``."""
+    return [(r.name, r.unit, r.scale) for r in observation_rows(cfg)]
+
+
+def observe(
+    rows: tuple[ObsRow, ...], states: np.ndarray, outputs: np.ndarray, ep: EpisodeState
+) -> np.ndarray:
+    """Observations (N, D) float32: each row's quantity divided by its scale."""
+    cols = np.stack([r.get(states, outputs, ep) for r in rows], axis=1)
+    return (cols / np.array([r.scale for r in rows])).astype(np.float32)

@@ -1,0 +1,54 @@
+"""How a step ends an episode: success, the one-off loss-of-control penalty, termination.
+
+What counts as a loss of control is :func:`tracked_env.events.loss_of_control`; this
+module decides what follows from it. Vectorised over the batch.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from .. import course as C
+from ..config import EnvConfig
+
+
+class Outcome(NamedTuple):
+    """The consequences of one control step, each (N,)."""
+
+    first_loss: np.ndarray  # bool: the episode's first loss of control (penalised once)
+    had_loss: np.ndarray  # bool: control lost at this or an earlier step of the episode
+    is_success: np.ndarray  # bool: reached the end, never out of control
+    terminated: np.ndarray  # bool: the episode ends here
+
+
+def judge_step(
+    loss_of_control: np.ndarray,
+    had_loss: np.ndarray,
+    progress: np.ndarray,
+    courses: np.ndarray,
+    cfg: EnvConfig,
+) -> Outcome:
+    """The step's outcome.
+
+    Args:
+        loss_of_control: (N,) object, the step's kind (or None), from
+            :func:`~tracked_env.events.loss_of_control`.
+        had_loss: (N,) bool, control lost earlier in the episode.
+        progress: (N,) [m] along the centreline after the step.
+        courses: (N, NCOURSE) the course rows (their length is the finish).
+        cfg: ``events.terminate_on_loss_of_control`` and the course kind.
+
+    An episode terminates on a loss of control (unless ``terminate_on_loss_of_control``
+    is off; a ``"numerical"`` failure always ends it: its state cannot go on) and on
+    reaching the end of the course (never on open ground).
+    """
+    lost = loss_of_control != None  # noqa: E711 (object array of str/None)
+    first_loss = lost & ~had_loss
+    had_loss = had_loss | lost
+    reached_end = (progress >= C.course_length(courses)) & (cfg.course.kind != "open")
+    finished = reached_end & ~had_loss
+    stop_on_loss = lost & cfg.events.terminate_on_loss_of_control
+    terminated = stop_on_loss | (loss_of_control == "numerical") | reached_end
+    return Outcome(first_loss, had_loss, finished, terminated)

@@ -1,0 +1,75 @@
+"""The episode state of N vehicles: one immutable record of per-vehicle arrays.
+
+Together with the :class:`~tracked_env.physics.VehicleBatch` (the vehicles' physical
+state, the only other mutable thing), this is everything the task knows about its
+episodes. The rule functions take it and return new values; :class:`EpisodeState`
+itself is never changed in place (``_replace`` and :func:`with_rows` build new ones).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from .. import course as C
+from .reward import RewardTerms
+
+
+class EpisodeState(NamedTuple):
+    """Per-vehicle episode bookkeeping; every field has leading axis N."""
+
+    courses: np.ndarray  # (N, NCOURSE) each vehicle's course row (course.py)
+    progress: np.ndarray  # (N,) [m] along the centreline (open ground: world x)
+    lateral_error: np.ndarray  # (N,) [m] left of the centreline + (open: world y)
+    heading_error: np.ndarray  # (N,) [rad] heading minus the centreline's, wrapped
+    curvature: np.ndarray  # (N, P) [1/m] centreline curvature at the preview distances
+    gear: np.ndarray  # (N,) int 1..7 (gear mode; 3 in tracks mode)
+    steer: np.ndarray  # (N,) int +1 left, 0, -1 right
+    throttle: np.ndarray  # (N,) fraction of the gear's maximum speed
+    loss_of_control: np.ndarray  # (N,) object: the last step's kind (events.py) or None
+    had_loss: np.ndarray  # (N,) bool: control lost at some step of this episode
+    is_success: np.ndarray  # (N,) bool: reached the end, never out of control
+    reward: RewardTerms  # the last step's reward terms, each (N,)
+    friction: np.ndarray  # (N,) object: the episode's friction description (dict)
+
+
+def initial_state(n: int, n_preview: int, road_width: float) -> EpisodeState:
+    """A placeholder state before the first reset (a 20 m, 90 deg left corner)."""
+    course = C.make_course(20.0, 20.0, math.pi / 2, 1, 20.0, road_width)
+    return EpisodeState(
+        courses=np.tile(course, (n, 1)),
+        progress=np.zeros(n),
+        lateral_error=np.zeros(n),
+        heading_error=np.zeros(n),
+        curvature=np.zeros((n, n_preview)),
+        gear=np.full(n, 3, dtype=np.int64),
+        steer=np.zeros(n, dtype=np.int64),
+        throttle=np.zeros(n),
+        loss_of_control=np.full(n, None, dtype=object),
+        had_loss=np.zeros(n, dtype=bool),
+        is_success=np.zeros(n, dtype=bool),
+        reward=RewardTerms.zeros(n),
+        friction=objects([{} for _ in range(n)]),
+    )
+
+
+def objects(items: list) -> np.ndarray:
+    """A 1-D object array of ``items`` (dicts, str, None), never a deeper array."""
+    out = np.empty(len(items), dtype=object)
+    out[:] = items
+    return out
+
+
+def with_rows(state: EpisodeState, idx: np.ndarray, rows: EpisodeState) -> EpisodeState:
+    """A new state: ``state`` with rows ``idx`` taken from ``rows`` (len(idx) rows)."""
+
+    def put(old, new):
+        out = old.copy()
+        out[idx] = new
+        return out
+
+    fields = {f: put(getattr(state, f), getattr(rows, f)) for f in EpisodeState._fields[:-2]}
+    reward = RewardTerms(*(put(a, b) for a, b in zip(state.reward, rows.reward, strict=True)))
+    return EpisodeState(**fields, reward=reward, friction=put(state.friction, rows.friction))
