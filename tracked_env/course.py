@@ -149,13 +149,23 @@ def centreline(c: np.ndarray, step: float = 0.5) -> np.ndarray:
     return np.stack([x, y], axis=1)
 
 
+#: Friction-field kinds of :func:`friction_grids`: where a cell takes ``mu_in``.
+FIELD_S_BAND = 0  # lo <= progress < hi (a patch; or, lo = -inf, a step at hi)
+FIELD_LEFT = 1  # left of the centreline (lateral offset > 0)
+FIELD_RIGHT = 2  # right of it (lateral offset < 0)
+
+
 @njit(cache=True)
-def project_grids(courses, x0, y0, nx, ny, cell, offset, s_out, e_out):
-    """Progress and lateral offset of the cell centres of one grid per course.
+def friction_grids(courses, x0, y0, nx, ny, cell, offset, kind, lo, hi, mu_in, mu_out, out):
+    """Friction at the cell centres of one grid per course, from its course-frame field.
 
     Grid m has ``ny[m] x nx[m]`` cells of ``cell[m]`` metres from corner
     ``(x0[m], y0[m])``; cell (i, j)'s centre ``(x0 + (i + 0.5) cell, y0 + (j + 0.5)
-    cell)`` lands at ``offset[m] + j nx[m] + i`` of the flat outputs (row-major grids).
+    cell)`` is projected onto course m (:func:`project_with`) and takes ``mu_in[m]``
+    where field ``kind[m]`` (``FIELD_*``, bounds ``lo[m]``, ``hi[m]`` [m]) holds, else
+    ``mu_out[m]``; it lands at ``offset[m] + j nx[m] + i`` of ``out`` (row-major).
+    Serial on purpose: a ``prange`` version measured slower on a busy 2-core machine
+    (a short parallel region waits for its slowest thread).
     """
     for m in range(courses.shape[0]):
         k = course_constants(courses[m])
@@ -164,5 +174,49 @@ def project_grids(courses, x0, y0, nx, ny, cell, offset, s_out, e_out):
             row = offset[m] + j * nx[m]
             for i in range(nx[m]):
                 s, e, _, _ = project_with(k, x0[m] + (i + 0.5) * cell[m], y)
-                s_out[row + i] = s
-                e_out[row + i] = e
+                if kind[m] == FIELD_S_BAND:
+                    inside = lo[m] <= s < hi[m]
+                elif kind[m] == FIELD_LEFT:
+                    inside = e > 0.0
+                else:
+                    inside = e < 0.0
+                out[row + i] = mu_in[m] if inside else mu_out[m]
+
+
+def centreline_bounds(courses: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(lower, upper)`` (k, 2) [m]: per course row, the least and greatest (x, y) of
+    :func:`centreline` ``(c, step)``'s points, equal to them bit for bit, computed for
+    all k courses together."""
+    la, rc, th, d = (courses[:, i] for i in (APPROACH, RADIUS, ANGLE, DIRECTION))
+    lengths = course_length(courses)
+    parts = [np.linspace(0.0, float(n), max(2, int(n / step) + 1)) for n in lengths]
+    counts = np.array([p.size for p in parts])
+    s = np.concatenate(parts)
+    # the exit straight's constants per course, by the same scalar maths as centreline
+    exit_x = np.empty(len(parts))
+    exit_y = np.empty(len(parts))
+    cos_he = np.empty(len(parts))
+    sin_he = np.empty(len(parts))
+    for b in range(len(parts)):
+        exit_x[b] = la[b] + rc[b] * math.sin(th[b])
+        exit_y[b] = d[b] * rc[b] * (1.0 - math.cos(th[b]))
+        cos_he[b] = math.cos(d[b] * th[b])
+        sin_he[b] = math.sin(d[b] * th[b])
+    la, rc, d, end, exit_x, exit_y, cos_he, sin_he = (
+        np.repeat(v, counts) for v in (la, rc, d, la + rc * th, exit_x, exit_y, cos_he, sin_he)
+    )
+    x = np.empty_like(s)
+    y = np.empty_like(s)
+    a = s <= la
+    x[a], y[a] = s[a], 0.0
+    arc = (s > la) & (s <= end)
+    p = (s[arc] - la[arc]) / rc[arc]
+    x[arc], y[arc] = la[arc] + rc[arc] * np.sin(p), d[arc] * rc[arc] * (1.0 - np.cos(p))
+    e = s > end
+    along = s[e] - end[e]
+    x[e] = exit_x[e] + along * cos_he[e]
+    y[e] = exit_y[e] + along * sin_he[e]
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    lower = np.stack([np.minimum.reduceat(x, starts), np.minimum.reduceat(y, starts)], axis=1)
+    upper = np.stack([np.maximum.reduceat(x, starts), np.maximum.reduceat(y, starts)], axis=1)
+    return lower, upper

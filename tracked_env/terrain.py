@@ -19,11 +19,22 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 
 from .config import FrictionConfig
-from .course import ANGLE, APPROACH, RADIUS, WIDTH, centreline, project_grids
+from .course import (
+    ANGLE,
+    APPROACH,
+    FIELD_LEFT,
+    FIELD_RIGHT,
+    FIELD_S_BAND,
+    RADIUS,
+    WIDTH,
+    centreline_bounds,
+    friction_grids,
+)
 from .physics import FrictionMap
 
 #: [m] friction-map margin beyond the road edge on each side. Road departure ends an
@@ -36,12 +47,24 @@ MAP_MARGIN = 4.0
 N_SHAPE_DRAWS = 3
 
 
+@lru_cache(maxsize=16)
+def _scenario_cdf(weights: tuple[float, ...]) -> np.ndarray:
+    """The cumulative scenario probabilities, as ``Generator.choice(len(w), p=w/sum(w))``
+    builds them: searching one ``rng.random()`` in it is that call's draw, bit for bit
+    (pinned by tests/envs/test_task_rules.py), at a fifth of its cost."""
+    w = np.asarray(weights, dtype=float)
+    p = w / w.sum()
+    cdf = p.cumsum()
+    cdf /= cdf[-1]
+    cdf.setflags(write=False)
+    return cdf
+
+
 def draw_friction(rng: np.random.Generator, cfg: FrictionConfig) -> dict:
     """The episode's friction numbers: scenario, base and low mu, and the uniforms its
     geometry uses. The same number of draws whatever the scenario (or an override), so
     a friction choice never shifts the random stream of later episodes."""
-    w = np.asarray(cfg.weights, dtype=float)
-    k = int(rng.choice(len(w), p=w / w.sum()))
+    k = int(_scenario_cdf(cfg.weights).searchsorted(rng.random(), side="right"))
     mu = float(rng.uniform(*cfg.mu))
     low = float(rng.uniform(*cfg.low_mu))
     return {
@@ -65,9 +88,9 @@ def friction_maps(
     draws: Sequence[dict], cfgs: Sequence[FrictionConfig], courses: np.ndarray | None
 ) -> list[tuple[FrictionMap, dict]]:
     """:func:`friction_map` of k episodes at once (``courses`` (k, NCOURSE), or None on
-    open ground): the grids of every course scenario are projected in one call."""
+    open ground): the grids of every course scenario are laid out and sampled together."""
     out: list = [None] * len(draws)
-    grids = []  # (episode, field, cell, x0, y0, nx, ny) of the course grids to sample
+    fields = []  # (episode, field) of the course scenarios
     for j, (draw, cfg) in enumerate(zip(draws, cfgs, strict=True)):
         scenario, mu, low, u = draw["scenario"], draw["mu"], draw["low_mu"], draw["u"]
         desc: dict = {"scenario": scenario, "mu": mu}
@@ -78,71 +101,58 @@ def friction_maps(
         if courses is None:
             out[j] = (_open_ground(scenario, mu, low, u, desc), desc)
             continue
-        field = _course_field(scenario, mu, low, u, courses[j], desc)
+        fields.append((j, _course_field(scenario, mu, low, u, courses[j], desc), cfg.cell))
         out[j] = desc
-        grids.append((j, field, cfg.cell, *_grid_extent(courses[j], cfg.cell)))
-    if grids:
-        _sample_grids(grids, courses, out)
+    if fields:
+        _course_maps(fields, courses, out)
     return out
 
 
 def _course_field(scenario: str, mu: float, low: float, u: np.ndarray, course, desc: dict):
-    """The friction ``field(s, e)`` of a scenario on a course, over its progress ``s``
-    and lateral offset ``e`` [m]; its numbers go into ``desc``."""
+    """(kind, lo, hi, mu_in, mu_out) of :func:`~tracked_env.course.friction_grids`: the
+    scenario's friction over the course frame; its numbers go into ``desc``."""
     arc = course[RADIUS] * course[ANGLE]
     entry = course[APPROACH]
-    if scenario == "patch":
+    if scenario == "patch":  # low on [start, start + length) along the road
         start = entry - 5.0 + u[0] * (5.0 + 0.5 * arc)  # from 5 m before to mid-corner
         length = (0.3 + 0.5 * u[1]) * arc + 5.0
         desc.update(start_m=start, length_m=length)
-
-        def field(s, e):
-            return np.where((s >= start) & (s < start + length), low, mu)
-
-    elif scenario == "split":
+        return (FIELD_S_BAND, start, start + length, low, mu)
+    if scenario == "split":  # low on one side of the centreline
         side = 1 if u[0] < 0.5 else -1
         desc.update(slippery_side="left" if side > 0 else "right")
-
-        def field(s, e):
-            return np.where(side * e > 0.0, low, mu)
-
-    else:  # step
-        at = entry - 10.0 + 20.0 * u[0]  # within 10 m of the corner entry
-        before, after = (low, mu) if u[1] < 0.5 else (mu, low)
-        desc.update(at_m=at, before_mu=before, after_mu=after)
-
-        def field(s, e):
-            return np.where(s < at, before, after)
-
-    return field
+        return (FIELD_LEFT if side > 0 else FIELD_RIGHT, 0.0, 0.0, low, mu)
+    # step: `before` up to `at` along the road, `after` from there on
+    at = entry - 10.0 + 20.0 * u[0]  # within 10 m of the corner entry
+    before, after = (low, mu) if u[1] < 0.5 else (mu, low)
+    desc.update(at_m=at, before_mu=before, after_mu=after)
+    return (FIELD_S_BAND, -math.inf, at, before, after)
 
 
-def _grid_extent(course: np.ndarray, cell: float) -> tuple[float, float, int, int]:
-    """(x0, y0, nx, ny) of a grid of ``cell`` covering the course and its margins, as
-    ``FrictionMap.from_function`` lays it out."""
+def _course_maps(fields: list, courses: np.ndarray, out: list) -> None:
+    """Lay out a grid over each course and its margins (cells of ``cell`` from the
+    corner, as ``FrictionMap.from_function`` does), sample every grid's field at its
+    cell centres in one call, and fill ``out[j]`` with (map, description)."""
+    idx = [j for j, _, _ in fields]
+    cell = np.array([c for _, _, c in fields], dtype=np.float64)
     step = 2.0  # [m] centreline sampling for the extent; the pad covers the sag between
-    pts = centreline(course, step=step)
-    pad = 0.5 * course[WIDTH] + MAP_MARGIN + step
-    xa, ya = pts.min(axis=0) - pad
-    xb, yb = pts.max(axis=0) + pad
-    nx = max(1, int(math.ceil((xb - xa) / cell)))
-    ny = max(1, int(math.ceil((yb - ya) / cell)))
-    return xa, ya, nx, ny
-
-
-def _sample_grids(grids: list, courses: np.ndarray, out: list) -> None:
-    """Sample every course grid's field at its cell centres; fill ``out`` with maps."""
-    j, fields, cell, x0, y0, nx, ny = zip(*grids, strict=True)
-    nx, ny = np.array(nx, dtype=np.int64), np.array(ny, dtype=np.int64)
+    lower, upper = centreline_bounds(courses[idx], step)
+    pad = (0.5 * courses[idx, WIDTH] + MAP_MARGIN + step)[:, None]
+    lower, upper = lower - pad, upper + pad
+    nx = np.array([max(1, math.ceil(n)) for n in (upper[:, 0] - lower[:, 0]) / cell])
+    ny = np.array([max(1, math.ceil(n)) for n in (upper[:, 1] - lower[:, 1]) / cell])
     offset = np.concatenate([[0], np.cumsum(nx * ny)])
-    s = np.empty(offset[-1])
-    e = np.empty(offset[-1])
-    cells = np.array(cell, dtype=np.float64)
-    project_grids(courses[list(j)], np.array(x0), np.array(y0), nx, ny, cells, offset[:-1], s, e)
-    for m, k in enumerate(j):
-        a, b = offset[m], offset[m + 1]
-        grid = fields[m](s[a:b], e[a:b]).reshape(ny[m], nx[m])
-        out[k] = (FrictionMap(grid, x0=x0[m], y0=y0[m], cell=cell[m]), out[k])
+    kind, lo, hi, mu_in, mu_out = (
+        np.array(v) for v in zip(*(f for _, f, _ in fields), strict=True)
+    )
+    mu = np.empty(offset[-1])
+    friction_grids(
+        courses[idx], lower[:, 0], lower[:, 1], nx, ny, cell, offset[:-1],
+        kind.astype(np.int64), lo, hi, mu_in, mu_out, mu,
+    )  # fmt: skip
+    for m, j in enumerate(idx):
+        grid = mu[offset[m] : offset[m + 1]].reshape(ny[m], nx[m])
+        out[j] = (FrictionMap(grid, x0=lower[m, 0], y0=lower[m, 1], cell=cell[m]), out[j])
 
 
 def _open_ground(scenario: str, mu: float, low: float, u: np.ndarray, desc: dict) -> FrictionMap:

@@ -286,3 +286,38 @@ def test_with_rows_replaces_only_those_rows_and_leaves_the_old_state():
     np.testing.assert_array_equal(new.gear, [3, 1, 3, 7])
     np.testing.assert_array_equal(new.reward.finish, [0.0, 1.0, 0.0, 1.0])
     assert not old.progress.any() and not old.reward.finish.any()  # untouched
+
+
+@pytest.mark.parametrize("weights", [(0.4, 0.2, 0.2, 0.2), (1.0,), (0.0, 1.0, 0.0, 2.0)])
+def test_scenario_draw_is_generator_choice(weights):
+    """draw_friction picks the scenario as ``rng.choice(len(w), p=w/sum(w))`` would, and
+    leaves the generator where that call leaves it (so seeds give the old episodes)."""
+    fcfg = FrictionConfig(scenarios=("uniform", "patch", "split", "step")[: len(weights)])
+    fcfg = FrictionConfig(scenarios=fcfg.scenarios, weights=weights)
+    w = np.asarray(weights)
+    for seed in range(2000):
+        r1, r2 = np.random.default_rng(seed), np.random.default_rng(seed)
+        k = int(r1.choice(len(w), p=w / w.sum()))
+        r1.uniform(*fcfg.mu), r1.uniform(*fcfg.low_mu), r1.random(3)
+        assert draw_friction(r2, fcfg)["scenario"] == fcfg.scenarios[k]
+        assert r1.random() == r2.random()
+
+
+def test_centreline_bounds_equal_the_centreline_points():
+    """course.centreline_bounds (all courses at once) is the min and max of each
+    course's centreline points, bit for bit (the friction maps' layout depends on it)."""
+    rng = np.random.default_rng(3)
+    courses = np.array(
+        [
+            C.make_course(
+                rng.uniform(0, 40), rng.uniform(2, 60), rng.uniform(0, math.pi), d, e, 7.0
+            )
+            for d, e in zip((1, -1) * 20, rng.uniform(0, 50, 40), strict=True)
+        ]
+    )
+    for step in (2.0, 0.7):
+        lower, upper = C.centreline_bounds(courses, step)
+        for c, lo, hi in zip(courses, lower, upper, strict=True):
+            pts = C.centreline(c, step=step)
+            np.testing.assert_array_equal(lo, pts.min(axis=0))
+            np.testing.assert_array_equal(hi, pts.max(axis=0))

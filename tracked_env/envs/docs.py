@@ -66,6 +66,8 @@ end without any loss of control). Each term is in `info`.
   control was never lost.
 - Truncation: the time limit (`max_episode_steps`, 600 steps = 60 s).
 
+`step` before the first `reset` raises `gymnasium.error.ResetNeeded`.
+
 Spin-out: |side slip| > `spin_out_side_slip` (0.5236 rad = 30 deg) above 1 m/s
 (side slip is the velocity's angle from the heading: reversing counts).
 Rollover: every station of one side unloaded, |roll| > `rollover_roll` (40 deg), or

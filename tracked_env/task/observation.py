@@ -133,5 +133,7 @@ def observe(
     rows: tuple[ObsRow, ...], states: np.ndarray, outputs: np.ndarray, ep: EpisodeState
 ) -> np.ndarray:
     """Observations (N, D) float32: each row's quantity divided by its scale."""
-    cols = np.stack([r.get(states, outputs, ep) for r in rows], axis=1)
+    cols = np.empty((states.shape[0], len(rows)))
+    for j, r in enumerate(rows):
+        cols[:, j] = r.get(states, outputs, ep)
     return (cols / np.array([r.scale for r in rows])).astype(np.float32)
