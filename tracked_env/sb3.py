@@ -13,6 +13,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.vector import AutoresetMode
 from stable_baselines3.common.vec_env import VecEnv, VecMonitor
 
 from .envs.common import info_rows
@@ -23,6 +24,10 @@ class CornerSB3VecEnv(VecEnv):
     """SB3 ``VecEnv`` adapter around a native vector env (no physics here)."""
 
     def __init__(self, venv: CornerVectorEnv):
+        if venv.autoreset_mode != AutoresetMode.SAME_STEP:  # SB3's VecEnv convention
+            raise ValueError(
+                f"the SB3 adapter needs a same-step autoreset vector env, got {venv.autoreset_mode}"
+            )
         self.venv = venv
         super().__init__(venv.num_envs, venv.single_observation_space, venv.single_action_space)
         self.render_mode = venv.render_mode

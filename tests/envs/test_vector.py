@@ -448,3 +448,10 @@ def test_subproc_vec_env_over_make():
                 np.testing.assert_array_equal(obs[i], o)
     finally:
         vec.close()
+
+
+def test_sb3_adapter_refuses_a_next_step_vector_env():
+    from tracked_env.sb3 import CornerSB3VecEnv
+
+    with pytest.raises(ValueError, match="same-step"):
+        CornerSB3VecEnv(make_native(TRACKS_ID, 2, autoreset_mode="NextStep").unwrapped)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..config import KWARGS, OPTIONS, make_config
+from ..config import KWARGS, OPTIONS, RewardConfig, make_config
 from ..events import LOC_KINDS
 from ..task import observation_rows
 
@@ -15,6 +15,8 @@ def observation_markdown(action_mode: str = "tracks", **kwargs) -> str:
         lines.append(f"| {i} | `{row.name}` | {row.unit} | {row.scale:g} | {row.meaning} |")
     return "\n".join(lines)
 
+
+_RW = RewardConfig()
 
 ENV_DOC = f"""
 ## Description
@@ -50,10 +52,12 @@ reads the road. `CVRT-Corner-v0`:
 
 ## Rewards
 
-Per step: `reward_progress` (0.1 per metre along the centreline),
-`reward_lateral` (-0.5 (e / half width)^2 per second), `reward_loss_of_control`
-(-10, on the episode's first loss of control), `reward_finish` (+10 on reaching the
-end without any loss of control). Each term is in `info`.
+Per step (`tracked_env.task.reward.reward_terms`; default weights, each a kwarg):
+`reward_progress` ({_RW.progress:g} per metre along the centreline),
+`reward_lateral` (-{_RW.lateral:g} (e / half width)^2 per second), `reward_loss_of_control`
+(-{_RW.loss_of_control:g}, on the episode's first loss of control), `reward_finish`
+(+{_RW.finish:g} on reaching the end without any loss of control). The reward is their
+sum; each term is in `info`.
 
 ## Episode end
 
