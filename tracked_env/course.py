@@ -168,19 +168,31 @@ def friction_grids(courses, x0, y0, nx, ny, cell, offset, kind, lo, hi, mu_in, m
     (a short parallel region waits for its slowest thread).
     """
     for m in range(courses.shape[0]):
-        k = course_constants(courses[m])
-        for j in range(ny[m]):
-            y = y0[m] + (j + 0.5) * cell[m]
-            row = offset[m] + j * nx[m]
-            for i in range(nx[m]):
-                s, e, _, _ = project_with(k, x0[m] + (i + 0.5) * cell[m], y)
-                if kind[m] == FIELD_S_BAND:
-                    inside = lo[m] <= s < hi[m]
-                elif kind[m] == FIELD_LEFT:
-                    inside = e > 0.0
-                else:
-                    inside = e < 0.0
-                out[row + i] = mu_in[m] if inside else mu_out[m]
+        _field_grid(
+            course_constants(courses[m]), x0[m], y0[m], nx[m], ny[m], cell[m],
+            kind[m], lo[m], hi[m], mu_in[m], mu_out[m], out[offset[m] : offset[m] + nx[m] * ny[m]],
+        )  # fmt: skip
+
+
+@njit(cache=True)
+def _field_grid(k, x0, y0, nx, ny, cell, kind, lo, hi, mu_in, mu_out, out):
+    """One grid of :func:`friction_grids`. One loop per field kind, so that a side
+    field (which needs only the lateral offset) compiles without the progress's atan2."""
+    for j in range(ny):
+        y = y0 + (j + 0.5) * cell
+        row = j * nx
+        if kind == FIELD_S_BAND:
+            for i in range(nx):
+                s, _, _, _ = project_with(k, x0 + (i + 0.5) * cell, y)
+                out[row + i] = mu_in if lo <= s < hi else mu_out
+        elif kind == FIELD_LEFT:
+            for i in range(nx):
+                _, e, _, _ = project_with(k, x0 + (i + 0.5) * cell, y)
+                out[row + i] = mu_in if e > 0.0 else mu_out
+        else:
+            for i in range(nx):
+                _, e, _, _ = project_with(k, x0 + (i + 0.5) * cell, y)
+                out[row + i] = mu_in if e < 0.0 else mu_out
 
 
 def centreline_bounds(courses: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
