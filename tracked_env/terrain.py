@@ -11,15 +11,30 @@ Scenarios (``FrictionConfig.scenarios``):
   wet to dry).
 
 All randomness comes from the generator passed to :func:`draw_friction`, so a seeded
-env repeats; :func:`friction_map` builds the map from the draws.
+env repeats; :func:`friction_map` builds the map from the draws, and
+:func:`friction_maps` the maps of many episodes at once (the vector env's resets).
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+from functools import lru_cache
+
 import numpy as np
 
 from .config import FrictionConfig
-from .course import ANGLE, APPROACH, RADIUS, WIDTH, centreline, project_points
+from .course import (
+    ANGLE,
+    APPROACH,
+    FIELD_LEFT,
+    FIELD_RIGHT,
+    FIELD_S_BAND,
+    RADIUS,
+    WIDTH,
+    centreline_bounds,
+    friction_grids,
+)
 from .physics import FrictionMap
 
 #: [m] friction-map margin beyond the road edge on each side. Road departure ends an
@@ -32,12 +47,24 @@ MAP_MARGIN = 4.0
 N_SHAPE_DRAWS = 3
 
 
+@lru_cache(maxsize=16)
+def _scenario_cdf(weights: tuple[float, ...]) -> np.ndarray:
+    """The cumulative scenario probabilities, as ``Generator.choice(len(w), p=w/sum(w))``
+    builds them: searching one ``rng.random()`` in it is that call's draw, bit for bit
+    (pinned by tests/envs/test_task_rules.py), at a fifth of its cost."""
+    w = np.asarray(weights, dtype=float)
+    p = w / w.sum()
+    cdf = p.cumsum()
+    cdf /= cdf[-1]
+    cdf.setflags(write=False)
+    return cdf
+
+
 def draw_friction(rng: np.random.Generator, cfg: FrictionConfig) -> dict:
     """The episode's friction numbers: scenario, base and low mu, and the uniforms its
     geometry uses. The same number of draws whatever the scenario (or an override), so
     a friction choice never shifts the random stream of later episodes."""
-    w = np.asarray(cfg.weights, dtype=float)
-    k = int(rng.choice(len(w), p=w / w.sum()))
+    k = int(_scenario_cdf(cfg.weights).searchsorted(rng.random(), side="right"))
     mu = float(rng.uniform(*cfg.mu))
     low = float(rng.uniform(*cfg.low_mu))
     return {
@@ -53,58 +80,79 @@ def friction_map(
 ) -> tuple[FrictionMap, dict]:
     """The friction map of ``draw`` on ``course`` (None: the open ground), and its
     description (scenario name and numbers) for the episode record."""
-    scenario, mu, low, u = draw["scenario"], draw["mu"], draw["low_mu"], draw["u"]
-    desc: dict = {"scenario": scenario, "mu": mu}
-    if scenario == "uniform":
-        return FrictionMap.uniform(mu), desc
-    desc["low_mu"] = low
-    if course is None:
-        return _open_ground(scenario, mu, low, u, desc), desc
+    courses = None if course is None else np.asarray(course, dtype=np.float64)[None]
+    return friction_maps([draw], [cfg], courses)[0]
 
+
+def friction_maps(
+    draws: Sequence[dict], cfgs: Sequence[FrictionConfig], courses: np.ndarray | None
+) -> list[tuple[FrictionMap, dict]]:
+    """:func:`friction_map` of k episodes at once (``courses`` (k, NCOURSE), or None on
+    open ground): the grids of every course scenario are laid out and sampled together."""
+    out: list = [None] * len(draws)
+    fields = []  # (episode, field) of the course scenarios
+    for j, (draw, cfg) in enumerate(zip(draws, cfgs, strict=True)):
+        scenario, mu, low, u = draw["scenario"], draw["mu"], draw["low_mu"], draw["u"]
+        desc: dict = {"scenario": scenario, "mu": mu}
+        if scenario == "uniform":
+            out[j] = (FrictionMap.uniform(mu), desc)
+            continue
+        desc["low_mu"] = low
+        if courses is None:
+            out[j] = (_open_ground(scenario, mu, low, u, desc), desc)
+            continue
+        fields.append((j, _course_field(scenario, mu, low, u, courses[j], desc), cfg.cell))
+        out[j] = desc
+    if fields:
+        _course_maps(fields, courses, out)
+    return out
+
+
+def _course_field(scenario: str, mu: float, low: float, u: np.ndarray, course, desc: dict):
+    """(kind, lo, hi, mu_in, mu_out) of :func:`~tracked_env.course.friction_grids`: the
+    scenario's friction over the course frame; its numbers go into ``desc``."""
     arc = course[RADIUS] * course[ANGLE]
     entry = course[APPROACH]
-    if scenario == "patch":
+    if scenario == "patch":  # low on [start, start + length) along the road
         start = entry - 5.0 + u[0] * (5.0 + 0.5 * arc)  # from 5 m before to mid-corner
         length = (0.3 + 0.5 * u[1]) * arc + 5.0
         desc.update(start_m=start, length_m=length)
-
-        def field(s, e):
-            return np.where((s >= start) & (s < start + length), low, mu)
-
-    elif scenario == "split":
+        return (FIELD_S_BAND, start, start + length, low, mu)
+    if scenario == "split":  # low on one side of the centreline
         side = 1 if u[0] < 0.5 else -1
         desc.update(slippery_side="left" if side > 0 else "right")
-
-        def field(s, e):
-            return np.where(side * e > 0.0, low, mu)
-
-    else:  # step
-        at = entry - 10.0 + 20.0 * u[0]  # within 10 m of the corner entry
-        before, after = (low, mu) if u[1] < 0.5 else (mu, low)
-        desc.update(at_m=at, before_mu=before, after_mu=after)
-
-        def field(s, e):
-            return np.where(s < at, before, after)
-
-    return _course_map(course, field, cfg.cell), desc
+        return (FIELD_LEFT if side > 0 else FIELD_RIGHT, 0.0, 0.0, low, mu)
+    # step: `before` up to `at` along the road, `after` from there on
+    at = entry - 10.0 + 20.0 * u[0]  # within 10 m of the corner entry
+    before, after = (low, mu) if u[1] < 0.5 else (mu, low)
+    desc.update(at_m=at, before_mu=before, after_mu=after)
+    return (FIELD_S_BAND, -math.inf, at, before, after)
 
 
-def _course_map(course: np.ndarray, field, cell: float) -> FrictionMap:
-    """Sample ``field(s, e)`` over a grid covering the course and its margins."""
+def _course_maps(fields: list, courses: np.ndarray, out: list) -> None:
+    """Lay out a grid over each course and its margins (cells of ``cell`` from the
+    corner, as ``FrictionMap.from_function`` does), sample every grid's field at its
+    cell centres in one call, and fill ``out[j]`` with (map, description)."""
+    idx = [j for j, _, _ in fields]
+    cell = np.array([c for _, _, c in fields], dtype=np.float64)
     step = 2.0  # [m] centreline sampling for the extent; the pad covers the sag between
-    pts = centreline(course, step=step)
-    pad = 0.5 * course[WIDTH] + MAP_MARGIN + step
-    xa, ya = pts.min(axis=0) - pad
-    xb, yb = pts.max(axis=0) + pad
-
-    def mu_xy(x, y):
-        xs, ys = np.broadcast_arrays(x, y)
-        s = np.empty(xs.size)
-        e = np.empty(xs.size)
-        project_points(course, xs.ravel().copy(), ys.ravel().copy(), s, e)
-        return field(s, e).reshape(xs.shape)
-
-    return FrictionMap.from_function(mu_xy, (xa, xb), (ya, yb), cell)
+    lower, upper = centreline_bounds(courses[idx], step)
+    pad = (0.5 * courses[idx, WIDTH] + MAP_MARGIN + step)[:, None]
+    lower, upper = lower - pad, upper + pad
+    nx = np.array([max(1, math.ceil(n)) for n in (upper[:, 0] - lower[:, 0]) / cell])
+    ny = np.array([max(1, math.ceil(n)) for n in (upper[:, 1] - lower[:, 1]) / cell])
+    offset = np.concatenate([[0], np.cumsum(nx * ny)])
+    kind, lo, hi, mu_in, mu_out = (
+        np.array(v) for v in zip(*(f for _, f, _ in fields), strict=True)
+    )
+    mu = np.empty(offset[-1])
+    friction_grids(
+        courses[idx], lower[:, 0], lower[:, 1], nx, ny, cell, offset[:-1],
+        kind.astype(np.int64), lo, hi, mu_in, mu_out, mu,
+    )  # fmt: skip
+    for m, j in enumerate(idx):
+        grid = mu[offset[m] : offset[m + 1]].reshape(ny[m], nx[m])
+        out[j] = (FrictionMap(grid, x0=lower[m, 0], y0=lower[m, 1], cell=cell[m]), out[j])
 
 
 def _open_ground(scenario: str, mu: float, low: float, u: np.ndarray, desc: dict) -> FrictionMap:

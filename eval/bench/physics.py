@@ -11,11 +11,11 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from tracked_env.actions import differential_speeds
 from tracked_env.physics import (
     FrictionMap,
     VehicleBatch,
     VehicleParams,
-    differential_speeds,
     settled_state,
 )
 from tracked_env.physics.simulator import PARALLEL_MIN_BATCH

@@ -7,13 +7,13 @@ from typing import NamedTuple
 
 import numpy as np
 
+from tracked_env.actions import differential_speeds
 from tracked_env.config import EventConfig
 from tracked_env.events import loss_of_control
 from tracked_env.physics import (
     FrictionMap,
     VehicleBatch,
     VehicleParams,
-    differential_speeds,
     settled_state,
 )
 from tracked_env.physics import layout as L

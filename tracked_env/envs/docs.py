@@ -2,18 +2,21 @@
 
 from __future__ import annotations
 
-from ..config import KWARGS, OPTIONS, make_config
+from ..config import KWARGS, OPTIONS, RewardConfig, make_config
 from ..events import LOC_KINDS
-from ..task import observation_table
+from ..task import observation_rows
 
 
 def observation_markdown(action_mode: str = "tracks", **kwargs) -> str:
-    """The observation table of an env config as Markdown (README and docstring)."""
-    rows = ["| index | name | unit | scale |", "|---|---|---|---|"]
-    for i, (name, unit, scale) in enumerate(observation_table(make_config(action_mode, **kwargs))):
-        rows.append(f"| {i} | `{name}` | {unit} | {scale:g} |")
-    return "\n".join(rows)
+    """The observation table of an env config as Markdown (README and docstring),
+    printed from the rows that build the observation."""
+    lines = ["| index | name | unit | scale | meaning |", "|---|---|---|---|---|"]
+    for i, row in enumerate(observation_rows(make_config(action_mode, **kwargs))):
+        lines.append(f"| {i} | `{row.name}` | {row.unit} | {row.scale:g} | {row.meaning} |")
+    return "\n".join(lines)
 
+
+_RW = RewardConfig()
 
 ENV_DOC = f"""
 ## Description
@@ -49,10 +52,12 @@ reads the road. `CVRT-Corner-v0`:
 
 ## Rewards
 
-Per step: `reward_progress` (0.1 per metre along the centreline),
-`reward_lateral` (-0.5 (e / half width)^2 per second), `reward_loss_of_control`
-(-10, on the episode's first loss of control), `reward_finish` (+10 on reaching the
-end without any loss of control). Each term is in `info`.
+Per step (`tracked_env.task.reward.reward_terms`; default weights, each a kwarg):
+`reward_progress` ({_RW.progress:g} per metre along the centreline),
+`reward_lateral` (-{_RW.lateral:g} (e / half width)^2 per second), `reward_loss_of_control`
+(-{_RW.loss_of_control:g}, on the episode's first loss of control), `reward_finish`
+(+{_RW.finish:g} on reaching the end without any loss of control). The reward is their
+sum; each term is in `info`.
 
 ## Episode end
 
@@ -64,6 +69,8 @@ end without any loss of control). Each term is in `info`.
 - Termination: reaching the end of the exit straight; `info["is_success"]` if
   control was never lost.
 - Truncation: the time limit (`max_episode_steps`, 600 steps = 60 s).
+
+`step` before the first `reset` raises `gymnasium.error.ResetNeeded`.
 
 Spin-out: |side slip| > `spin_out_side_slip` (0.5236 rad = 30 deg) above 1 m/s
 (side slip is the velocity's angle from the heading: reversing counts).
@@ -83,7 +90,9 @@ Unknown names and impossible values raise `ValueError` naming them.
 ## Vectorized environment
 
 `gymnasium.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point")` steps
-all N vehicles in one kernel call (same-step autoreset);
+all N vehicles in one kernel call; autoreset same-step by default, next-step with
+`autoreset_mode="NextStep"` (`gymnasium.vector.AutoresetMode`), as
+`metadata["autoreset_mode"]` says;
 `tracked_env.sb3.make_vec_env(id, n_envs)` is the SB3 `VecEnv` over the same batch.
 
 ## Version history
