@@ -292,8 +292,8 @@ def test_with_rows_replaces_only_those_rows_and_leaves_the_old_state():
 def test_scenario_draw_is_generator_choice(weights):
     """draw_friction picks the scenario as ``rng.choice(len(w), p=w/sum(w))`` would, and
     leaves the generator where that call leaves it (so seeds give the old episodes)."""
-    fcfg = FrictionConfig(scenarios=("uniform", "patch", "split", "step")[: len(weights)])
-    fcfg = FrictionConfig(scenarios=fcfg.scenarios, weights=weights)
+    scenarios = ("uniform", "patch", "split", "step")[: len(weights)]
+    fcfg = FrictionConfig(scenarios=scenarios, weights=weights)
     w = np.asarray(weights)
     for seed in range(2000):
         r1, r2 = np.random.default_rng(seed), np.random.default_rng(seed)
