@@ -1,0 +1,60 @@
+"""TaskStats: per-rollout success, loss-of-control and speed from episode-end infos."""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+from stable_baselines3.common.logger import Logger
+
+from tracked_env.events import LOC_KINDS
+from train.callbacks import TaskStats, episode_mean_speed
+
+
+def _info(done_kind=None, success=False, progress=30.0, t=10.0, term=-1.0, end=True):
+    info = {"progress": progress, "sim_time": t, "reward_progress": term, "is_success": success}
+    info["loss_of_control"] = done_kind
+    if end:
+        info["episode"] = {"r": 0.0, "l": 1}
+    return info
+
+
+def test_rollout_statistics_from_episode_ends():
+    cb = TaskStats()
+    logger = Logger(None, [])
+    cb.model = SimpleNamespace(logger=logger)
+    # step 1: nothing ends; step 2: three of four envs end
+    cb.locals = {"infos": [_info(end=False) for _ in range(4)], "dones": np.zeros(4, bool)}
+    cb._on_step()
+    cb.locals = {
+        "infos": [
+            _info(success=True, progress=40.0, t=10.0),
+            _info("spin_out", progress=10.0, t=5.0),
+            _info("rollover", progress=6.0, t=2.0),
+            _info(end=False),
+        ],
+        "dones": np.array([True, True, True, False]),
+    }
+    cb._on_step()
+    cb._on_rollout_end()
+    v = logger.name_to_value
+    assert v["task/episodes"] == 3
+    assert math.isclose(v["task/success_rate"], 1 / 3)
+    assert math.isclose(v["task/loc_rate"], 2 / 3)
+    assert math.isclose(v["task/loc_spin_out"], 1 / 3) and v["task/loc_road_departure"] == 0
+    assert all(f"task/loc_{k}" in v for k in LOC_KINDS)
+    assert math.isclose(v["task/mean_speed"], (4.0 + 2.0 + 3.0) / 3)
+    assert math.isclose(v["task/ep_progress"], -2.0)  # two steps of -1 per episode
+    # the window restarts: a rollout with no episode ending records nothing new
+    logger.name_to_value.clear()
+    cb.locals = {"infos": [_info(end=False) for _ in range(4)], "dones": np.zeros(4, bool)}
+    cb._on_step()
+    cb._on_rollout_end()
+    assert "task/episodes" not in logger.name_to_value
+
+
+def test_mean_speed_prefers_the_tasks_own():
+    assert episode_mean_speed({"mean_speed": 2.5, "progress": 1.0, "sim_time": 1.0}) == 2.5
+    assert episode_mean_speed({"progress": 10.0, "sim_time": 4.0}) == 2.5
+    assert math.isnan(episode_mean_speed({"progress": 0.0, "sim_time": 0.0}))

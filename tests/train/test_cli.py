@@ -1,0 +1,102 @@
+"""``python -m train.ppo`` end to end: a real short training run, bad input, and the
+saved config repeating the run's hyperparameters."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+import sys
+
+import pytest
+from stable_baselines3 import PPO
+from stable_baselines3.common.vec_env import VecNormalize
+
+from tracked_env.sb3 import make_vec_env
+from train.config_io import load_hyperparams, ppo_kwargs, read_yaml
+from train.ppo import UsageError, main, versions
+
+from .conftest import N_ENVS, ROLLOUT
+
+ENV = "CVRT-Corner-v0"
+
+
+def _run(out, config, *extra):
+    argv = ["--config", str(config), "--out", str(out), "--no-progress-bar"]
+    return main([*argv, *extra])
+
+
+def test_short_run_writes_everything_and_prints_the_table(
+    tmp_path, small_config, agents_available, capsys
+):
+    out = tmp_path / "run"
+    code = _run(out, small_config, "--timesteps", str(3 * ROLLOUT - 100), "--eval-episodes", "4")
+    assert code == 0
+    text = capsys.readouterr().out
+    # the SB3 logger shows the task's statistics per rollout
+    assert "task/" in text and "success_rate" in text and "loc_rate" in text
+    # the closing table: both drivers, their rates
+    assert "| ppo |" in text and "| path |" in text and "loss-of-control rate" in text
+    for name in ("model.zip", "vecnormalize.pkl", "config.yml"):
+        assert (out / name).is_file(), name
+    cfg = read_yaml(out / "config.yml")
+    assert cfg["env_id"] == ENV and cfg["n_envs"] == N_ENVS and cfg["seed"] == 0
+    assert cfg["timesteps"] == 3 * ROLLOUT  # rounded up to whole rollouts
+    assert cfg["run"]["status"] == "finished" and cfg["run"]["num_timesteps"] == 3 * ROLLOUT
+    assert cfg["run"]["steps_per_s"] > 0 and cfg["run"]["versions"] == versions()
+    assert cfg["eval"]["episodes"] == 4 and set(cfg["eval"]["results"]) == {"ppo", "path"}
+    with open(out / "train_0.monitor.csv") as f:  # the Monitor CSV under --out
+        assert f.readline().startswith("#")  # SB3's JSON header line
+        rows = list(csv.DictReader(f))
+    assert len(rows) > 0 and {"r", "l", "is_success", "loss_of_control"} <= set(rows[0])
+    # the saved model and statistics load and act
+    venv = VecNormalize.load(str(out / "vecnormalize.pkl"), make_vec_env(ENV, 2, seed=5))
+    venv.training = False
+    model = PPO.load(out / "model.zip", env=venv, device="cpu")
+    action, _ = model.predict(venv.reset(), deterministic=True)
+    assert action.shape == (2, 2)
+
+
+def test_config_yml_repeats_the_hyperparameters(tmp_path, small_config):
+    first, second = tmp_path / "a", tmp_path / "b"
+    assert _run(first, small_config, "--timesteps", str(ROLLOUT), "--eval-episodes", "0") == 0
+    assert _run(second, first / "config.yml", "--eval-episodes", "0") == 0
+    a = load_hyperparams(first / "config.yml", ENV)
+    b = load_hyperparams(second / "config.yml", ENV)
+    assert a == b
+    assert ppo_kwargs(a) == ppo_kwargs(
+        load_hyperparams(small_config, ENV) | {"n_timesteps": a["n_timesteps"]}
+    )
+    # n_timesteps came from the first run's config (no --timesteps the second time)
+    assert read_yaml(second / "config.yml")["timesteps"] == ROLLOUT
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--env", "CVRT-Nope-v0"], "unknown env id 'CVRT-Nope-v0'"),
+        (["--env-kwargs", "not_a_kwarg=1"], "not_a_kwarg"),
+        (["--env-kwargs", "corner_radius=-3"], "corner_radius"),
+        (["--env-kwargs", "corner_radius"], "'corner_radius' is not key=value"),
+        (["--timesteps", "-5"], "--timesteps must be a positive integer, got -5"),
+        (["--n-envs", "0"], "--n-envs must be a positive integer"),
+        (["--resume", "{tmp}/nowhere"], "nowhere"),
+    ],
+)
+def test_bad_input_is_named_before_training(tmp_path, small_config, argv, message):
+    out = tmp_path / "out"
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    if "--resume" not in argv:
+        argv += ["--out", str(out)]
+    with pytest.raises(UsageError, match=message.replace("[", r"\[")):
+        main(["--config", str(small_config), *argv])
+    assert not out.exists()  # nothing written
+
+
+def test_command_line_error_is_one_line():
+    r = subprocess.run(
+        [sys.executable, "-m", "train.ppo", "--timesteps", "-1"], capture_output=True, text=True
+    )
+    assert r.returncode == 2
+    assert r.stderr.strip() == (
+        "python -m train.ppo: error: --timesteps must be a positive integer, got -1"
+    )

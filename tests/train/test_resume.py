@@ -1,0 +1,102 @@
+"""Resume: the step count and the learning-rate schedule continue as in one straight run.
+
+SB3 counts the schedule's progress as 1 - num_timesteps / total; on resume the total
+must be the run's plan, not the remaining steps. Every PPO update is recorded (steps
+so far, learning rate) by wrapping ``PPO.train``; an interrupted-then-resumed run must
+make the straight run's updates at the straight run's learning rates.
+"""
+
+from __future__ import annotations
+
+import pytest
+from stable_baselines3 import PPO
+
+from train.config_io import read_yaml
+from train.ppo import INTERRUPTED, UsageError, main
+
+from .conftest import ROLLOUT
+
+
+class Updates(list):
+    stop_at: int | None = None
+
+
+@pytest.fixture
+def updates(monkeypatch):
+    """(num_timesteps, learning rate) of every update; ``stop_at`` raises Ctrl-C there."""
+    log = Updates()
+    original = PPO.train
+
+    def train(self):
+        if self.num_timesteps == log.stop_at:
+            raise KeyboardInterrupt
+        original(self)
+        log.append((self.num_timesteps, self.lr_schedule(self._current_progress_remaining)))
+
+    monkeypatch.setattr(PPO, "train", train)
+    return log
+
+
+def _run(*argv):
+    return main([*argv, "--no-progress-bar", "--eval-episodes", "0", "--verbose", "0"])
+
+
+def test_resume_matches_a_straight_run(tmp_path, small_config, updates):
+    total = 4 * ROLLOUT
+    straight, resumed = tmp_path / "straight", tmp_path / "resumed"
+    assert (
+        _run("--config", str(small_config), "--out", str(straight), "--timesteps", str(total)) == 0
+    )
+    straight_updates = list(updates)
+    updates.clear()
+    # 2 rollouts, then resume to 4
+    assert (
+        _run("--config", str(small_config), "--out", str(resumed), "--timesteps", str(2 * ROLLOUT))
+        == 0
+    )
+    updates.clear()
+    assert _run("--resume", str(resumed), "--timesteps", str(total)) == 0
+    assert updates == straight_updates[2:]  # same steps, same learning rates
+    a, b = read_yaml(straight / "config.yml"), read_yaml(resumed / "config.yml")
+    assert a["run"]["num_timesteps"] == b["run"]["num_timesteps"] == total
+    assert b["run"]["segments"] == [[0, 2 * ROLLOUT, b["run"]["segments"][0][2]],
+                                    [2 * ROLLOUT, total, b["run"]["segments"][1][2]]]  # fmt: skip
+    model = PPO.load(resumed / "model.zip", device="cpu")
+    assert model.num_timesteps == total and model._current_progress_remaining == 0.0
+    assert model.lr_schedule(0.5) == PPO.load(straight / "model.zip").lr_schedule(0.5)
+    # two monitor files, one per segment
+    assert {p.name for p in resumed.glob("*.monitor.csv")} == {
+        "train_0.monitor.csv",
+        f"train_{2 * ROLLOUT}.monitor.csv",
+    }
+
+
+def test_interrupted_run_saves_and_resumes_on_the_same_schedule(tmp_path, small_config, updates):
+    total = 4 * ROLLOUT
+    out = tmp_path / "run"
+    updates.stop_at = 2 * ROLLOUT  # Ctrl-C before the second update
+    code = _run("--config", str(small_config), "--out", str(out), "--timesteps", str(total))
+    assert code == INTERRUPTED
+    cfg = read_yaml(out / "config.yml")
+    assert cfg["run"]["status"] == "interrupted" and cfg["run"]["num_timesteps"] == 2 * ROLLOUT
+    assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
+    updates.stop_at = None
+    assert _run("--resume", str(out)) == 0  # towards the planned total
+    lr0 = 3e-4
+    expected = [(k * ROLLOUT, lr0 * (1 - k / 4)) for k in (1, 3, 4)]  # update 2 was lost
+    assert [s for s, _ in updates] == [s for s, _ in expected]
+    assert [lr for _, lr in updates] == pytest.approx([lr for _, lr in expected], abs=1e-15)
+    assert read_yaml(out / "config.yml")["run"]["status"] == "finished"
+
+
+def test_resume_refuses_changes_and_finished_runs(tmp_path, small_config, updates):
+    out = tmp_path / "run"
+    assert _run("--config", str(small_config), "--out", str(out), "--timesteps", str(ROLLOUT)) == 0
+    with pytest.raises(UsageError, match="at or past its planned"):
+        _run("--resume", str(out))
+    with pytest.raises(UsageError, match="seed=0, not 3"):
+        _run("--resume", str(out), "--seed", "3", "--timesteps", str(2 * ROLLOUT))
+    with pytest.raises(UsageError, match="--env-kwargs cannot change a run"):
+        _run("--resume", str(out), "--env-kwargs", "corner_radius=40")
+    with pytest.raises(UsageError, match="exists: continue it with --resume"):
+        _run("--config", str(small_config), "--out", str(out), "--timesteps", str(ROLLOUT))
