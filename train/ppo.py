@@ -16,7 +16,7 @@ keyed by env id; see :mod:`train.config_io`), the env from
 
 The planned timesteps are rounded up to whole rollouts (``n_steps * n_envs``), so the
 linear schedules end at exactly 0. Ctrl-C or SIGTERM saves everything and exits with
-status 130; ``--resume DIR`` continues towards the planned timesteps (or a larger
+status 130 or 143; ``--resume DIR`` continues towards the planned timesteps (or a larger
 ``--timesteps``) with the same schedule: progress is counted from the planned total,
 never restarted. The run ends by evaluating the deterministic policy and the classical
 driver for the env on the same seeded episodes.
@@ -49,7 +49,7 @@ from .report import CLASSICAL, table
 DEFAULT_CONFIG = Path(__file__).with_name("hyperparams") / "ppo.yml"
 DEFAULT_ENV = "CVRT-Corner-v0"
 DEFAULT_EVAL_SEED = 1_000_003  # far from the training seeds (seed + env index)
-INTERRUPTED = 130  # exit status after Ctrl-C / SIGTERM, as a shell reports SIGINT
+INTERRUPTED = 128 + signal.SIGINT  # exit status after Ctrl-C (SIGTERM: 128 + 15), as a shell
 PACKAGES = ("numpy", "numba", "gymnasium", "stable-baselines3", "torch", "tracked-env")
 MODEL, VECNORM, CONFIG = "model.zip", "vecnormalize.pkl", "config.yml"
 
@@ -61,7 +61,11 @@ def build_parser() -> argparse.ArgumentParser:
         "evaluate it beside the classical driver on the same seeded episodes.",
     )
     p.add_argument("--env", help=f"env id (default {DEFAULT_ENV}; on --resume, the run's)")
-    p.add_argument("--timesteps", type=int, help="total env steps (default: the config's)")
+    p.add_argument(
+        "--timesteps",
+        type=int,
+        help="total env steps (default: the config's n_timesteps; on --resume, the run's plan)",
+    )
     p.add_argument("--seed", type=int, help="training seed (default 0)")
     p.add_argument("--n-envs", type=int, help="vehicles in the batch (default: the config's)")
     p.add_argument(
@@ -328,14 +332,15 @@ def save(model, out: Path) -> None:
 
 
 def _raise_on_sigterm(signum, frame):
-    raise KeyboardInterrupt(f"signal {signum}")
+    raise KeyboardInterrupt(signum)
 
 
 # ---------------------------------------------------------------- main
 
 
-def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, bool]:
-    """Train to the planned timesteps; returns the model and whether it was interrupted.
+def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
+    """Train to the planned timesteps; returns the model and 0, or the exit status of
+    the signal that interrupted it (130 for Ctrl-C, 143 for SIGTERM).
     Whatever happens, the model, its statistics and ``config.yml`` are saved."""
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
 
@@ -349,13 +354,13 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, bool]:
         save_freq=max(args.checkpoint_freq // s["n_envs"], 1), save_path=str(out / "checkpoints"),
         name_prefix="model", save_vecnormalize=True,
     )  # fmt: skip
+    # SIGTERM handled from here on (a config.yml saying "running" means it is).
+    previous = signal.signal(signal.SIGTERM, _raise_on_sigterm)
     s["run"].update(status="running", started_utc=dt.datetime.now(dt.timezone.utc).isoformat())
     s["run"]["versions"] = versions()
     s["run"]["command"] = " ".join(["python -m train.ppo", *sys.argv[1:]])
     config_io.write_yaml(out / CONFIG, config_record(s))
-
-    previous = signal.signal(signal.SIGTERM, _raise_on_sigterm)
-    interrupted = False
+    interrupted = 0
     t0 = time.perf_counter()
     try:
         model.learn(
@@ -365,8 +370,9 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, bool]:
             tb_log_name="PPO",
             progress_bar=_progress_bar(not args.no_progress_bar),
         )
-    except KeyboardInterrupt:
-        interrupted = True
+    except KeyboardInterrupt as e:
+        signum = e.args[0] if e.args and isinstance(e.args[0], int) else signal.SIGINT
+        interrupted = 128 + signum
         print(f"\ninterrupted at {model.num_timesteps} steps: saving to {out}", file=sys.stderr)
     finally:
         wall = time.perf_counter() - t0
@@ -419,7 +425,7 @@ def main(argv: list[str] | None = None) -> int:
           f"({run['steps_per_s']:.0f} steps/s); saved to {s['out']}")  # fmt: skip
     if interrupted:
         print(f"resume with: python -m train.ppo --resume {s['out']}")
-        return INTERRUPTED
+        return interrupted
     if args.eval_episodes:
         text = evaluate(s, args.eval_episodes, args.eval_seed)
         if text:

@@ -4,6 +4,7 @@ saved config repeating the run's hyperparameters."""
 from __future__ import annotations
 
 import csv
+import importlib.util
 import subprocess
 import sys
 
@@ -44,6 +45,8 @@ def test_short_run_writes_everything_and_prints_the_table(
     assert cfg["run"]["status"] == "finished" and cfg["run"]["num_timesteps"] == 3 * ROLLOUT
     assert cfg["run"]["steps_per_s"] > 0 and cfg["run"]["versions"] == versions()
     assert cfg["eval"]["episodes"] == 4 and set(cfg["eval"]["results"]) == {"ppo", "path"}
+    if importlib.util.find_spec("tensorboard") is not None:
+        assert list((out / "tb").rglob("events.out.tfevents.*"))
     with open(out / "train_0.monitor.csv") as f:  # the Monitor CSV under --out
         assert f.readline().startswith("#")  # SB3's JSON header line
         rows = list(csv.DictReader(f))

@@ -8,6 +8,11 @@ make the straight run's updates at the straight run's learning rates.
 
 from __future__ import annotations
 
+import signal
+import subprocess
+import sys
+import time
+
 import pytest
 from stable_baselines3 import PPO
 
@@ -100,3 +105,43 @@ def test_resume_refuses_changes_and_finished_runs(tmp_path, small_config, update
         _run("--resume", str(out), "--env-kwargs", "corner_radius=40")
     with pytest.raises(UsageError, match="exists: continue it with --resume"):
         _run("--config", str(small_config), "--out", str(out), "--timesteps", str(ROLLOUT))
+
+
+def test_resume_from_the_latest_checkpoint(tmp_path, small_config, updates):
+    """A run killed without warning leaves only its checkpoints: resume starts there."""
+    out = tmp_path / "run"
+    updates.stop_at = 2 * ROLLOUT
+    argv = ["--config", str(small_config), "--out", str(out), "--timesteps", str(4 * ROLLOUT)]
+    assert _run(*argv, "--checkpoint-freq", str(ROLLOUT)) == INTERRUPTED
+    (out / "model.zip").unlink()
+    (out / "vecnormalize.pkl").unlink()
+    names = {p.name for p in (out / "checkpoints").iterdir()}
+    assert f"model_{2 * ROLLOUT}_steps.zip" in names
+    assert f"model_vecnormalize_{2 * ROLLOUT}_steps.pkl" in names
+    updates.stop_at = None
+    updates.clear()
+    assert _run("--resume", str(out)) == 0
+    assert [s for s, _ in updates] == [3 * ROLLOUT, 4 * ROLLOUT]
+
+
+@pytest.mark.slow
+def test_sigterm_saves_and_exits_143(tmp_path, small_config):
+    """A real signal to a real process (slow: the interpreter and SB3 start up)."""
+    out = tmp_path / "run"
+    argv = ["--config", str(small_config), "--out", str(out), "--timesteps", "10000000"]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "train.ppo", *argv, "--no-progress-bar", "--verbose", "0"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:  # "running": SIGTERM is handled from then on
+        if (out / "config.yml").is_file() and "status: running" in (out / "config.yml").read_text():
+            break
+        time.sleep(0.2)
+    time.sleep(1.0)  # some training
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 128 + signal.SIGTERM, err
+    cfg = read_yaml(out / "config.yml")
+    assert cfg["run"]["status"] == "interrupted" and cfg["run"]["num_timesteps"] > 0
+    assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
