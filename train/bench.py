@@ -13,7 +13,8 @@ from pathlib import Path
 from typing import Any
 
 from . import config_io
-from .ppo import DEFAULT_CONFIG, configure_threads
+from .ppo import configure_threads
+from .settings import DEFAULT_CONFIG
 
 #: The reference: Gymnasium's Pendulum with SB3's PPO defaults (one env, n_steps 2048).
 REFERENCE_ENV = "Pendulum-v1"

@@ -13,7 +13,7 @@ import pytest
 import yaml
 
 from train.config_io import read_yaml
-from train.ppo import DEFAULT_CONFIG
+from train.settings import DEFAULT_CONFIG
 
 N_ENVS, N_STEPS = 8, 64
 ROLLOUT = N_ENVS * N_STEPS

@@ -14,7 +14,8 @@ from stable_baselines3.common.vec_env import VecNormalize
 
 from tracked_env.sb3 import make_vec_env
 from train.config_io import load_hyperparams, ppo_kwargs, read_yaml
-from train.ppo import UsageError, main, versions
+from train.ppo import main
+from train.settings import UsageError, versions
 
 from .conftest import N_ENVS, ROLLOUT
 

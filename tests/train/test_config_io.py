@@ -13,7 +13,7 @@ from train.config_io import (
     ppo_kwargs,
     safe_eval,
 )
-from train.ppo import DEFAULT_CONFIG
+from train.settings import DEFAULT_CONFIG
 
 
 @pytest.mark.parametrize("env_id", ["CVRT-Corner-v0", "CVRT-CornerGear-v0"])

@@ -17,7 +17,8 @@ import pytest
 from stable_baselines3 import PPO
 
 from train.config_io import read_yaml
-from train.ppo import INTERRUPTED, UsageError, main
+from train.ppo import INTERRUPTED, main
+from train.settings import UsageError
 
 from .conftest import ROLLOUT
 
