@@ -24,10 +24,10 @@ driver for the env on the same seeded episodes.
 Threads: ``--threads`` (default 1) sets torch's and numba's. SB3's PPO alternates
 between the rollout (numba kernel) and the update (torch), so either could use both
 cores, but when anything else runs on the other core the threads of one parallel
-region wait for each other: measured here with other processes busy, 9-11k training
-steps/s with one thread against 0.9-4k with two. One thread also leaves the second
-core for a second seed or an evaluation. (Not measured on an idle machine, where two
-may win slightly: try ``--threads 2``.)
+region wait for each other: measured here with other processes busy, 9-19k training
+steps/s with one thread against 0.9-4k with two (18.9k against 1.4k in one run). One
+thread also leaves the second core for a second seed or an evaluation. (Not measured
+on an idle machine, where two may win slightly: try ``--threads 2``.)
 """
 
 from __future__ import annotations
