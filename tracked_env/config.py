@@ -108,6 +108,24 @@ class Span:
 
 
 @dataclass(frozen=True)
+class OrNone:
+    """``None`` (meaning: as the docs of the setting say), or a value of ``inner``."""
+
+    inner: Span
+    meaning: str
+
+    @property
+    def scalar(self) -> Number:
+        return self.inner.scalar
+
+    def __call__(self, name: str, value: Any) -> Any:
+        return None if value is None else self.inner(name, value)
+
+    def describe(self) -> str:
+        return f"`None` ({self.meaning}) or {self.inner.describe()}"
+
+
+@dataclass(frozen=True)
 class Integer:
     lo: int
     hi: int
@@ -353,6 +371,13 @@ SETTINGS: tuple[Setting, ...] = (
     ),
     # reward
     Setting(
+        "reward_pace",
+        "reward",
+        "pace",
+        Number(0.0, 1e6),
+        "penalty per second lost against the demanded pace",
+    ),
+    Setting(
         "reward_progress",
         "reward",
         "progress",
@@ -396,10 +421,17 @@ SETTINGS: tuple[Setting, ...] = (
         "one env step; a whole multiple of the physics substep (0.01 s)",
     ),
     Setting(
+        "target_speed",
+        None,
+        "target_speed",
+        Span(0.5, 25.0, "m/s"),
+        "the demanded pace, drawn per episode: the speed the driver is asked to hold",
+    ),
+    Setting(
         "initial_speed",
         None,
         "initial_speed",
-        Span(0.0, 30.0, "m/s"),
+        OrNone(Span(0.0, 30.0, "m/s"), "the episode's target speed"),
         "speed straight ahead at reset, settled on the suspension",
     ),
     Setting(
@@ -505,11 +537,13 @@ class EventConfig:
 
 @dataclass(frozen=True)
 class RewardConfig:
-    """Reward weights; each term is reported in ``info``."""
+    """Reward weights; each term is reported in ``info`` (the trade-off between them:
+    :mod:`tracked_env.task.reward`)."""
 
-    progress: float = 0.1  # per metre of progress along the centreline
+    pace: float = 1.0  # per second lost against the demanded pace
+    progress: float = 0.0  # per metre of progress along the centreline (shaping, off)
     lateral: float = 0.5  # per second at the road edge: -w (e / half width)^2 dt
-    loss_of_control: float = 10.0  # one-off penalty
+    loss_of_control: float = 60.0  # one-off penalty: more than any slowness costs
     finish: float = 10.0  # one-off bonus for reaching the end in control
 
     def __post_init__(self) -> None:
@@ -539,7 +573,12 @@ class EnvConfig:
     reward: RewardConfig = field(default_factory=RewardConfig)
     max_track_speed: float = 15.0  # [m/s] belt speed at action +-1 (tracks mode)
     control_dt: float = 0.1  # [s] one env step
-    initial_speed: Range = (2.0, 8.0)  # [m/s] straight ahead, settled
+    # [m/s] the demanded pace. 4-12 m/s spans the useful speeds of the corner task:
+    # the slowest is a crawl through the tightest wet corner's limit
+    # (sqrt(0.15 g 8 m) = 3.4 m/s), the fastest more than any corner below 40 m takes
+    # on wet roads, so a driver must judge where the pace is safe.
+    target_speed: Range = (4.0, 12.0)
+    initial_speed: Range | None = None  # [m/s] straight ahead, settled; None: the target
     throttle_levels: int = 5  # gear mode: throttle indices 0..K-1
     observe_friction: bool = False  # add the friction under each track to the observation
     preview_distances: tuple[float, ...] = (5.0, 10.0, 20.0, 40.0)  # [m] curvature preview
@@ -659,6 +698,7 @@ class EpisodeOptions:
     """Checked per-episode overrides; None means "sample as configured"."""
 
     friction: FrictionConfig | FrictionMap | None = None
+    target_speed: float | None = None
     initial_speed: float | None = None
     gear: int | None = None  # 1..7
     corner_radius: float | None = None
@@ -695,6 +735,7 @@ def _scalar_of(setting: str) -> Callable[[str, Any, EnvConfig], Any]:
 #: reset option -> (parser (name, value, cfg) -> checked value, meaning)
 OPTION_TABLE: dict[str, tuple[Callable[[str, Any, EnvConfig], Any], str]] = {
     "friction": (_option_friction, "as the kwarg, or a `FrictionMap`"),
+    "target_speed": (_scalar_of("target_speed"), "m/s"),
     "initial_speed": (_scalar_of("initial_speed"), "m/s"),
     "gear": (_option_gear, "1..7, gear env only"),
     "corner_radius": (_option_radius, "m"),

@@ -43,6 +43,8 @@ INFO_SHAPES = {
     "progress": (),
     "lateral_error": (),
     "sim_time": (),
+    "target_speed": (),
+    "mean_speed": (),
     "loss_of_control": None,  # str or None
     "is_success": None,  # bool
     "cost": (),

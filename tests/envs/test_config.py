@@ -128,10 +128,10 @@ def test_kwargs_are_applied_together_not_in_order():
 # ---------------------------------------------------------------- options share the bounds
 
 
-@pytest.mark.parametrize("name", ["initial_speed", "corner_radius", "corner_angle"])
+@pytest.mark.parametrize("name", ["initial_speed", "target_speed", "corner_radius", "corner_angle"])
 def test_reset_options_have_the_kwargs_bounds(name):
     cfg = make_config("tracks")
-    span = next(s for s in SETTINGS if s.name == name).parser
+    span = next(s for s in SETTINGS if s.name == name).parser.scalar
     for bad in (span.lo - 1e-6, span.hi + 1.0):
         with pytest.raises(ValueError, match=name if name != "corner_angle" else "corner_angle"):
             parse_options({name: bad}, cfg)

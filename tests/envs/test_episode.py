@@ -187,7 +187,7 @@ def test_a_reasonable_driver_finishes(direction):
         "corner_radius": 25.0,
         "corner_angle": math.pi / 2,
         "corner_direction": direction,
-        "initial_speed": 4.0,
+        "target_speed": 4.0,  # the pace it keeps: the pace term costs little
     }
     obs, info = env.reset(seed=0, options=opts)
     length = env.unwrapped.episode["course"]["length"]
@@ -247,7 +247,7 @@ def test_registered_time_limit_truncates(env_id):
 
 @pytest.mark.parametrize("course", ["corner", "open"])
 def test_progress_follows_the_road(course):
-    env = gym.make(TRACKS_ID, course=course, friction=0.8)
+    env = gym.make(TRACKS_ID, course=course, friction=0.8, reward_progress=0.1)
     _, info = env.reset(seed=0, options={"initial_speed": 3.0})
     progress = [info["progress"]]
     for _ in range(20):  # on the 20 m approach straight

@@ -44,6 +44,7 @@ def hand_built(cfg, seed: int = 0):
     outputs[:, L.STATUS] = L.STATUS_OK
     ep = EpisodeState(
         courses=np.tile(C.make_course(20.0, 15.0, 1.0, 1, 25.0, 7.0), (N, 1)),
+        target_speed=take(N),
         progress=take(N),
         lateral_error=take(N),
         heading_error=take(N),
@@ -79,6 +80,7 @@ def expected(cfg, states, outputs, sim_time, ep) -> dict[str, np.ndarray]:
         "track_speed_right": info["track_speed"][:, 1],
         "lateral_error": info["lateral_error"],
         "heading_error": ep.heading_error,  # not in info
+        "target_speed": info["target_speed"],
     }
     for k, d in enumerate(cfg.preview_distances):
         want[f"curvature_{d:g}m"] = ep.curvature[:, k]

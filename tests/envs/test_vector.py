@@ -160,7 +160,7 @@ def test_vector_env_autoreset_mode_by_value(mode):
 
 def test_vector_env_rejects_an_unknown_autoreset_mode():
     with pytest.raises(ValueError, match="autoreset_mode.*NextStep"):
-        make_native(TRACKS_ID, 2, autoreset_mode="Disabled")
+        make_native(TRACKS_ID, 2, autoreset_mode="Sometimes")
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

@@ -15,6 +15,11 @@ vectorization_mode="vector_entry_point", autoreset_mode=...)``) and shown in
   resets it and returns the new episode's first observation, with reward 0 and
   neither terminated nor truncated.
 
+- ``DISABLED``: nothing resets by itself; reset the envs you choose with
+  ``reset(options={"reset_mask": mask})`` (Gymnasium's partial reset) or
+  :meth:`CornerVectorEnv.reset_each` with a ``mask``, each with its own seed and
+  options (how the loss-of-control evaluation gives every episode its own seed).
+
 Either way the results equal ``gymnasium.vector.SyncVectorEnv(..., autoreset_mode=...)``
 over N single envs. The time limit (``max_episode_steps``) is applied here. All the
 vehicles that reset in a step start their episodes in one batched call, each drawing
@@ -36,7 +41,7 @@ from ..config import EpisodeOptions, make_config, parse_options
 from ..task import CornerTask
 from .common import RENDER_MODES, check_render_mode, observation_space
 
-AUTORESET_MODES = (AutoresetMode.SAME_STEP, AutoresetMode.NEXT_STEP)
+AUTORESET_MODES = (AutoresetMode.SAME_STEP, AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED)
 
 
 def _with_masks(info: dict[str, np.ndarray], mask: np.ndarray) -> dict[str, np.ndarray]:
@@ -63,8 +68,9 @@ class CornerVectorEnv(VectorEnv):
         max_episode_steps: the time limit in steps (None: none; ``make_vec`` passes
             the registered 600).
         render_mode: None or ``"rgb_array"`` (a tuple of N frames).
-        autoreset_mode: ``AutoresetMode.SAME_STEP`` (default) or ``NEXT_STEP``, or
-            their values ``"SameStep"`` / ``"NextStep"`` (see the module docstring).
+        autoreset_mode: ``AutoresetMode.SAME_STEP`` (default), ``NEXT_STEP`` or
+            ``DISABLED``, or their values ``"SameStep"`` / ``"NextStep"`` /
+            ``"Disabled"`` (see the module docstring).
         **kwargs: the single env's constructor kwargs.
     """
 
@@ -110,7 +116,8 @@ class CornerVectorEnv(VectorEnv):
         self._paths: list[list[tuple[float, float]]] = [[] for _ in range(self.num_envs)]
         self._renderer = None
 
-    def _seed(self, seed: int | list[int | None] | None) -> None:
+    def _seed(self, seed: int | list[int | None] | None, mask: np.ndarray | None = None) -> None:
+        """New generators for the envs of ``mask`` (default all) that get a seed."""
         if seed is None:
             return
         if isinstance(seed, (int, np.integer)):
@@ -120,7 +127,7 @@ class CornerVectorEnv(VectorEnv):
             if len(seeds) != self.num_envs:
                 raise ValueError(f"seed list must have {self.num_envs} entries, got {len(seeds)}")
         for i, s in enumerate(seeds):
-            if s is not None:
+            if s is not None and (mask is None or mask[i]):
                 self.rngs[i] = seeding.np_random(s)[0]
 
     def _start(self, idx: np.ndarray, opts: list[EpisodeOptions]) -> None:
@@ -132,17 +139,34 @@ class CornerVectorEnv(VectorEnv):
             self._paths[i] = [(states[i, 0], states[i, 1])]
 
     def reset(self, *, seed=None, options: dict | None = None):
-        """Reset every env; ``seed`` int s seeds env i with s + i (as SyncVectorEnv)."""
-        return self.reset_each(seed, [options] * self.num_envs)
+        """Reset every env; ``seed`` int s seeds env i with s + i (as SyncVectorEnv).
 
-    def reset_each(self, seed, options: list[dict | None]):
-        """Reset every env, env i with its own ``options[i]`` (the SB3 adapter's route)."""
+        ``options["reset_mask"]`` (a bool array of N, Gymnasium's partial reset)
+        resets only those envs; the other options apply to each of them."""
+        options = dict(options) if options else {}
+        mask = options.pop("reset_mask", None)
+        return self.reset_each(seed, [options or None] * self.num_envs, mask=mask)
+
+    def reset_each(self, seed, options: list[dict | None], mask=None):
+        """Reset the envs of ``mask`` (default: all), env i with its own ``options[i]``
+        and, for a list ``seed``, its own seed (the SB3 adapter's and the evaluation's
+        route). Returns every env's observation and info, the others unchanged."""
         if len(options) != self.num_envs:
             raise ValueError(f"options list must have {self.num_envs} entries, got {len(options)}")
-        self._seed(seed)
-        parsed = [parse_options(o, self.cfg) for o in options]  # check all before resetting
-        self._start(np.arange(self.num_envs), parsed)
-        self._pending[:] = False
+        if mask is None:
+            mask = np.ones(self.num_envs, dtype=bool)
+        mask = np.asarray(mask)
+        if mask.shape != (self.num_envs,) or mask.dtype != bool:
+            raise ValueError(
+                f"reset_mask must be a bool array of shape ({self.num_envs},), got {mask!r}"
+            )
+        if not mask.all() and not self._started:
+            raise ResetNeeded(f"{type(self).__name__}: reset every env once before a partial reset")
+        idx = np.flatnonzero(mask)
+        parsed = [parse_options(options[i], self.cfg) for i in idx]  # check before resetting
+        self._seed(seed, mask)
+        self._start(idx, parsed)
+        self._pending[idx] = False
         self._started = True
         info = self.task.info()
         return self.task.observe(), _with_masks(info, np.ones(self.num_envs, dtype=bool))
@@ -165,6 +189,16 @@ class CornerVectorEnv(VectorEnv):
             truncated = self.elapsed >= self.max_episode_steps
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
             return self._next_step_autoreset(obs, reward, terminated, truncated)
+        if self.autoreset_mode == AutoresetMode.DISABLED:
+            info = self.task.info()
+            self._record_paths(info)
+            return (
+                obs,
+                reward,
+                terminated,
+                truncated,
+                _with_masks(info, np.ones(self.num_envs, bool)),
+            )
         return self._same_step_autoreset(obs, reward, terminated, truncated)
 
     def _same_step_autoreset(self, obs, reward, terminated, truncated):

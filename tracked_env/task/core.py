@@ -68,6 +68,7 @@ class CornerTask:
         k = idx.size
         fresh = EpisodeState(
             courses=start.courses,
+            target_speed=start.target_speed,
             progress=where.progress,
             lateral_error=where.lateral_error,
             heading_error=where.heading_error,
@@ -98,7 +99,12 @@ class CornerTask:
         )
         end = judge_step(loc, ep.had_loss, where.progress, ep.courses, cfg)
         terms = reward_terms(
-            where.progress - ep.progress, where.lateral_error, end.first_loss, end.is_success, cfg
+            where.progress - ep.progress,
+            ep.target_speed,
+            where.lateral_error,
+            end.first_loss,
+            end.is_success,
+            cfg,
         )
         self.state = ep._replace(
             **where._asdict(),
@@ -123,7 +129,7 @@ class CornerTask:
     def episode(self, i: int) -> dict:
         """Vehicle ``i``'s episode conditions (course geometry, friction scenario)."""
         c = self.state.courses[i]
-        course = {"kind": self.cfg.course.kind}
+        course: dict = {"kind": self.cfg.course.kind}
         if not self.open:
             course.update(
                 corner_radius=float(c[C.RADIUS]),
@@ -132,4 +138,8 @@ class CornerTask:
                 length=float(C.course_length(c)),
                 road_width=float(c[C.WIDTH]),
             )
-        return {"course": course, "friction": dict(self.state.friction[i])}
+        return {
+            "course": course,
+            "friction": dict(self.state.friction[i]),
+            "target_speed": float(self.state.target_speed[i]),
+        }

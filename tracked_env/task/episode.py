@@ -2,7 +2,7 @@
 vehicles that reset, and their settled start states.
 
 Each env has its own random generator and makes the same draws in the same order
-whatever is overridden (radius, angle, direction, friction, speed), so options never
+whatever is overridden (radius, angle, direction, friction, pace, speed), so options never
 shift the random stream of later episodes. The draws are per env (one generator
 each); everything built from them is vectorised over the resetting vehicles.
 """
@@ -26,6 +26,7 @@ class EpisodeStart(NamedTuple):
     """The start of k episodes (leading axis k)."""
 
     courses: np.ndarray  # (k, NCOURSE) course rows
+    target_speed: np.ndarray  # (k,) [m/s] the demanded pace
     speed: np.ndarray  # (k,) [m/s] initial speed, straight ahead
     gear: np.ndarray  # (k,) int 1..7 (3 in tracks mode)
     throttle: np.ndarray  # (k,) fraction of the gear's maximum speed (0 in tracks mode)
@@ -39,7 +40,7 @@ def sample_episode(
 ) -> EpisodeStart:
     """Draw k episodes, episode j from ``rngs[j]`` with overrides ``options[j]``."""
     cc = cfg.course
-    rows, speeds, draws, fcfgs, fmaps = [], [], [], [], []
+    rows, targets, speeds, draws, fcfgs, fmaps = [], [], [], [], [], []
     for rng, opts in zip(rngs, options, strict=True):
         # every sample is drawn even when overridden: same stream, same later episodes
         radius = rng.uniform(*cc.corner_radius)
@@ -48,7 +49,13 @@ def sample_episode(
         fr = opts.friction
         fcfg = fr if isinstance(fr, FrictionConfig) else cfg.friction
         draws.append(draw_friction(rng, fcfg))
-        speed = float(rng.uniform(*cfg.initial_speed))
+        target = float(rng.uniform(*cfg.target_speed))
+        target = target if opts.target_speed is None else opts.target_speed
+        # the vehicle enters at the pace unless an initial speed is configured
+        if cfg.initial_speed is None:
+            speed = target
+        else:
+            speed = float(rng.uniform(*cfg.initial_speed))
         rows.append(
             (
                 cc.approach_length,
@@ -59,13 +66,15 @@ def sample_episode(
                 cc.road_width,
             )
         )
+        targets.append(target)
         speeds.append(speed if opts.initial_speed is None else opts.initial_speed)
         fcfgs.append(fcfg)
         fmaps.append(fr if isinstance(fr, FrictionMap) else None)
     courses = np.array(rows, dtype=np.float64).reshape(-1, C.NCOURSE)
     speed = np.array(speeds, dtype=np.float64)
     gear, throttle = initial_gear(speed, [o.gear for o in options], cfg)
-    return EpisodeStart(courses, speed, gear, throttle, draws, fcfgs, fmaps)
+    target = np.array(targets, dtype=np.float64)
+    return EpisodeStart(courses, target, speed, gear, throttle, draws, fcfgs, fmaps)
 
 
 def initial_gear(

@@ -37,6 +37,11 @@ def batch_info(
         "progress": ep.progress.copy(),
         "lateral_error": ep.lateral_error.copy(),
         "sim_time": sim_time.copy(),
+        "target_speed": ep.target_speed.copy(),
+        # progress over time so far: the pace actually kept (0 at the start)
+        "mean_speed": np.divide(
+            ep.progress, sim_time, out=np.zeros_like(ep.progress), where=sim_time > 0
+        ),
         "loss_of_control": ep.loss_of_control.copy(),
         "is_success": ep.is_success.copy(),
         "cost": (ep.loss_of_control != None).astype(np.float64),  # noqa: E711 (str/None)

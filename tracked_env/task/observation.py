@@ -103,6 +103,13 @@ def observation_rows(cfg: EnvConfig) -> tuple[ObsRow, ...]:
             "heading minus the centreline's, wrapped",
             _episode("heading_error"),
         ),
+        ObsRow(
+            "target_speed",
+            "m/s",
+            10.0,
+            "the demanded pace, fixed for the episode",
+            _episode("target_speed"),
+        ),
     ]
     for k, d in enumerate(cfg.preview_distances):
         rows.append(

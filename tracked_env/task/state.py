@@ -21,6 +21,7 @@ class EpisodeState(NamedTuple):
     """Per-vehicle episode bookkeeping; every field has leading axis N."""
 
     courses: np.ndarray  # (N, NCOURSE) each vehicle's course row (course.py)
+    target_speed: np.ndarray  # (N,) [m/s] the pace the driver is asked to hold
     progress: np.ndarray  # (N,) [m] along the centreline (open ground: world x)
     lateral_error: np.ndarray  # (N,) [m] left of the centreline + (open: world y)
     heading_error: np.ndarray  # (N,) [rad] heading minus the centreline's, wrapped
@@ -40,6 +41,7 @@ def initial_state(n: int, n_preview: int, road_width: float) -> EpisodeState:
     course = C.make_course(20.0, 20.0, math.pi / 2, 1, 20.0, road_width)
     return EpisodeState(
         courses=np.tile(course, (n, 1)),
+        target_speed=np.ones(n),
         progress=np.zeros(n),
         lateral_error=np.zeros(n),
         heading_error=np.zeros(n),
