@@ -100,7 +100,6 @@ def _through_batch(n: int, params: VehicleParams) -> Callable[[int], float]:
 def _direct_kernel(n: int, params: VehicleParams, kernel: Callable) -> Callable[[int], float]:
     """A timer: ``steps`` calls of a batch ``kernel`` itself on ``n`` vehicles -> wall [s]."""
     batch, starts, commands = _turning_batch(n, params)
-    hull, susp, track, solver = batch.params
 
     def run(steps: int) -> float:
         states = starts.copy()
@@ -108,7 +107,7 @@ def _direct_kernel(n: int, params: VehicleParams, kernel: Callable) -> Callable[
         t0 = time.perf_counter()
         for _ in range(steps):
             kernel(
-                states, commands, batch.n_sub, hull, susp, track, solver,
+                states, commands, batch.n_sub, *batch.params,
                 batch.grids, batch.metas, batch.map_index, outputs,
             )  # fmt: skip
         return time.perf_counter() - t0

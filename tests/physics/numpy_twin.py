@@ -25,6 +25,22 @@ The model it implements:
 - eq. (6): forces and moments about the CoM summed in world axes, then Newton-Euler in
   body axes, ZYX Euler angles, gravity; belts follow their commands with a first-order
   lag.
+
+And the extensions beyond the paper (``tracked_env.physics.parameters``, docstrings of
+``RunContactParams``, ``BumpStopParams``, ``DriveParams``), each skipped when its group
+is not ``enabled``:
+
+- bump stops: beyond the station compression ``z_b``, ``k_b d^2 + c_b min(d/d_r, 1)
+  dz/dt`` (never negative) is added to the station's force;
+- run contacts: per track, a front point ``front_offset`` ahead of the front station
+  and a rear point ``rear_offset`` behind the rear one, hull-fixed at their clearance
+  above the ground at rest; below the ground they push up with ``k_r d + c_r min(d/d_r,
+  1) dd/dt`` (never negative), vertically at the point, and carry friction like a link
+  (at the ground below the point, sliding at the hull's velocity there less the belt),
+  with the friction ``mu_links[side, n_links + (0 front, 1 rear)]``;
+- drive limits: the mean command is clipped to +-V_max; the mean of the two lag rates
+  is clipped to the brake capacity when it slows the mean belt speed, else to
+  ``min(a_t, eta P / (m |V_mean|))``; the difference of the rates is the lag's.
 """
 
 from __future__ import annotations
@@ -63,7 +79,7 @@ def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:
 def station_layout(params: VehicleParams):
     """Station x (5,) [m] front first, damping (2, 5) [N s/m], link x (5 n_s,) [m],
     link -> station index (5 n_s,), unloaded depth d [m]."""
-    hull, susp, track, _ = params
+    hull, susp, track, *_ = params
     length = susp.ground_length
     i = np.arange(N_SIDE)
     xs = length / 2 - (i + 0.5) * length / N_SIDE
@@ -76,6 +92,35 @@ def station_layout(params: VehicleParams):
     return xs, np.vstack([c_side, c_side]), xl, owner, depth
 
 
+def ramped_force(depth, rate, spring_force, damping, ramp):
+    """A one-sided contact's force: spring plus ramped damping, never negative."""
+    if depth <= 0:
+        return 0.0
+    return max(spring_force + damping * min(depth / ramp, 1.0) * rate, 0.0)
+
+
+def belt_rates(state: np.ndarray, command: np.ndarray, params: VehicleParams) -> np.ndarray:
+    """(2,) belt accelerations [m/s^2]: the lag, then (if enabled) the drive limits."""
+    hull, _, track, _, _, _, drive = params
+    belts = state[L.BELTS]
+    command = np.asarray(command, dtype=float)
+    if not drive.enabled:
+        return (command - belts) / track.transmission_lag
+    mean_cmd = command.mean()
+    command = command - (mean_cmd - np.clip(mean_cmd, -drive.max_speed, drive.max_speed))
+    rates = (command - belts) / track.transmission_lag
+    v_mean, a_mean = belts.mean(), rates.mean()
+    if a_mean * v_mean < 0:  # slowing the mean belt speed: the brakes
+        limit = drive.brake_accel
+    elif v_mean == 0:
+        limit = drive.traction_accel
+    else:
+        limit = min(
+            drive.traction_accel, drive.efficiency * drive.engine_power / (hull.mass * abs(v_mean))
+        )
+    return rates + (np.clip(a_mean, -limit, limit) - a_mean)
+
+
 def twin_derivative(
     state: np.ndarray, command: np.ndarray, params: VehicleParams, mu_links: np.ndarray
 ) -> dict:
@@ -86,7 +131,7 @@ def twin_derivative(
     then right), ``compressions`` (10,) [m], ``horizontal_force`` (2,) [N] (heading
     forward, left), ``side_slip`` [rad].
     """
-    hull, susp, track, _ = params
+    hull, susp, track, _, run, bump, _ = params
     m, g = hull.mass, hull.gravity
     inertia = np.diag([hull.inertia_roll, hull.inertia_pitch, hull.inertia_yaw])
     xs, damping, xl, owner, depth = station_layout(params)
@@ -106,6 +151,27 @@ def twin_derivative(
     station_forces = np.zeros((2, N_SIDE))
     compressions = np.zeros((2, N_SIDE))
     horizontal = np.zeros(2)
+    bump_forces = np.zeros((2, N_SIDE))
+    run_forces = np.zeros((2, 2))
+    run_depths = np.zeros((2, 2))
+    run_points = [  # (x, depth below the CoM): front then rear
+        (xs[0] + run.front_offset, hull.cg_height - run.front_clearance),
+        (xs[-1] - run.rear_offset, hull.cg_height - run.rear_clearance),
+    ]
+    n_links = xl.size
+
+    def friction_at(arm, normal, mu, belt):
+        """Force (world) and moment of eqs. (2)-(4) at the ground below hull point ``arm``."""
+        contact = np.array([arm[0], arm[1], -z_com])
+        hull_velocity = v_world + np.cross(w_world, contact)
+        u_s = hull_velocity @ e_fwd - belt  # eq. (2)
+        v_s = hull_velocity @ e_left
+        speed = np.sqrt(u_s**2 + v_s**2 + track.friction_eps**2)  # eq. (3), regularised
+        f_fwd = -mu * normal * u_s / speed  # eq. (4)
+        f_left = -mu * normal * v_s / speed
+        f_vec = f_fwd * e_fwd + f_left * e_left
+        return f_vec, np.cross(contact, f_vec), np.array([f_fwd, f_left])
+
     for side, y_side in enumerate((susp.track_width / 2, -susp.track_width / 2)):
         for i in range(N_SIDE):
             arm = rot @ np.array([xs[i], y_side, -depth])  # unloaded point, from the CoM
@@ -116,25 +182,42 @@ def twin_derivative(
             f = 0.0
             if compression > 0:
                 f = max(susp.stiffness * compression + damping[side, i] * compression_rate, 0.0)
+            if bump.enabled:
+                d = compression - bump.clearance
+                bump_forces[side, i] = ramped_force(
+                    d, compression_rate, bump.stiffness * d**2, bump.damping, bump.damping_ramp
+                )
+                f += bump_forces[side, i]
             station_forces[side, i] = f
             f_vec = np.array([0.0, 0.0, f])
             force += f_vec
             moment += np.cross(arm, f_vec)
         belt = state[L.BELT_L + side]
         for k in range(xl.size):
-            above = rot @ np.array([xl[k], y_side, -depth])
-            contact = np.array([above[0], above[1], -z_com])  # on the ground, eq. (6)
-            hull_velocity = v_world + np.cross(w_world, contact)
-            u_s = hull_velocity @ e_fwd - belt  # eq. (2)
-            v_s = hull_velocity @ e_left
+            above = rot @ np.array([xl[k], y_side, -depth])  # on the ground below it, eq. (6)
             normal = station_forces[side, owner[k]] / track.links_per_station  # eq. (5)
-            speed = np.sqrt(u_s**2 + v_s**2 + track.friction_eps**2)  # eq. (3), regularised
-            f_fwd = -mu_links[side, k] * normal * u_s / speed  # eq. (4)
-            f_left = -mu_links[side, k] * normal * v_s / speed
-            f_vec = f_fwd * e_fwd + f_left * e_left
+            f_vec, m_vec, f_heading = friction_at(above, normal, mu_links[side, k], belt)
             force += f_vec
-            moment += np.cross(contact, f_vec)
-            horizontal += (f_fwd, f_left)
+            moment += m_vec
+            horizontal += f_heading
+        for c, (x_run, d_run) in enumerate(run_points):
+            arm = rot @ np.array([x_run, y_side, -d_run])
+            run_depths[side, c] = -(z_com + arm[2])
+            rate = -(v_world + np.cross(w_world, arm))[2]
+            if not run.enabled:
+                continue
+            f = ramped_force(
+                run_depths[side, c], rate, run.stiffness * run_depths[side, c],
+                run.damping, run.damping_ramp,
+            )  # fmt: skip
+            run_forces[side, c] = f
+            f_vec = np.array([0.0, 0.0, f])
+            force += f_vec
+            moment += np.cross(arm, f_vec)
+            f_vec, m_vec, f_heading = friction_at(arm, f, mu_links[side, n_links + c], belt)
+            force += f_vec
+            moment += m_vec
+            horizontal += f_heading
 
     # Newton-Euler in body axes: m (dv/dt + w x v) = F_b, I dw/dt + w x I w = M_b
     mass_matrix = np.zeros((6, 6))
@@ -152,12 +235,15 @@ def twin_derivative(
     dstate[L.POSITION] = v_world
     dstate[L.ANGLES] = np.linalg.solve(euler_rate_matrix(state[L.PHI], state[L.THETA]), w_body)
     dstate[L.VELOCITY] = accel
-    dstate[L.BELTS] = (np.asarray(command) - state[L.BELTS]) / track.transmission_lag
+    dstate[L.BELTS] = belt_rates(state, command, params)
     side_slip = np.arctan2(v_world @ e_left, v_world @ e_fwd)
     return {
         "dstate": dstate,
         "station_forces": station_forces.ravel(),
         "compressions": compressions.ravel(),
+        "bump_forces": bump_forces.ravel(),
+        "run_forces": run_forces.ravel(),  # left front, left rear, right front, right rear
+        "run_depths": run_depths.ravel(),
         "horizontal_force": horizontal,
         "side_slip": side_slip,
     }
@@ -171,7 +257,8 @@ N_STATES = 300
 def random_state(rng: np.random.Generator, params: VehicleParams) -> np.ndarray:
     """A state far from rest: the CoM between 0.15 m low and 0.15 m high (static
     sinkage is 0.11 m, so some draws lift stations clear), attitudes to 0.3 rad,
-    speeds to 12 m/s, rates to 2 rad/s, belts to 12 m/s."""
+    speeds to 12 m/s, rates to 2 rad/s, belts to 12 m/s (which, with commands to 25
+    m/s, drive, brake and exceed the top speed: every drive-limit branch)."""
     s = np.zeros(L.NX)
     s[L.X], s[L.Y] = rng.uniform(-50, 50, 2)
     s[L.Z] = params.hull.cg_height + rng.uniform(-0.15, 0.15)
@@ -185,8 +272,9 @@ def random_state(rng: np.random.Generator, params: VehicleParams) -> np.ndarray:
 
 
 def draws(params: VehicleParams, seed: int):
-    """(state, command, mu_links) triples; mu per link uniform in [0, 1.2]."""
+    """(state, command, mu_links) triples; commands to +-25 m/s, beyond the top speed;
+    mu per link and per run contact uniform in [0, 1.2], (2, 5 n_s + 2)."""
     rng = np.random.default_rng(seed)
-    n_links = 5 * params.track.links_per_station
+    n_points = 5 * params.track.links_per_station + 2
     for _ in range(N_STATES):
-        yield random_state(rng, params), rng.uniform(-12, 12, 2), rng.uniform(0, 1.2, (2, n_links))
+        yield random_state(rng, params), rng.uniform(-25, 25, 2), rng.uniform(0, 1.2, (2, n_points))

@@ -37,7 +37,7 @@ def test_without_raising_the_state_is_kept_and_the_others_advance():
 
 
 def test_non_finite_state_is_caught():
-    batch = VehicleBatch(1)
+    batch = VehicleBatch(1, friction=FrictionMap.uniform(0.5))
     state = settled_state(3.0)
     batch.states[0] = state
     batch.states[0, L.W] = np.nan  # bypassing reset(), which refuses it

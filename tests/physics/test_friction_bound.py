@@ -22,7 +22,7 @@ from tracked_env.physics import (
     settled_state,
 )
 from tracked_env.physics import layout as L
-from tracked_env.physics.simulator import derivative
+from tracked_env.physics.simulator import contact_forces, derivative
 
 from .numpy_twin import draws, rotation
 
@@ -62,7 +62,9 @@ def violent_runs():
                 cmd[i] = violent_commands(kind, k, rng)
         out = batch.step(cmd)  # raises on a numerical blow-up
         accel.append(np.hypot(out[:, L.LAT_ACCEL], out[:, L.LON_ACCEL]))
-        bound.append(mu * out[:, L.STATION_FORCES].sum(axis=1) / M)
+        # the run contacts carry friction too (on uniform mu, at most mu F_r each)
+        load = out[:, L.STATION_FORCES].sum(axis=1) + out[:, L.RUN_FORCES].sum(axis=1)
+        bound.append(mu * load / M)
     return pairs, np.array(accel), np.array(bound)
 
 
@@ -90,12 +92,15 @@ def test_friction_bound_at_random_states():
     in world axes, R (dv_b/dt + w_b x v_b), is at most sum_k mu_k F_zl,k / m."""
     params = VehicleParams()
     n_s = params.track.links_per_station
+    n_links = 5 * n_s
     for state, command, mu in draws(params, seed=3):
         dy, forces = derivative(state, command, params, mu)
+        run = contact_forces(state, command, params, mu)["run_contact"]  # LF, LR, RF, RR
         rot = rotation(state[L.PHI], state[L.THETA], state[L.PSI])
         a_world = rot @ (dy[L.U : L.W + 1] + np.cross(state[L.P : L.R + 1], state[L.U : L.W + 1]))
-        mu_station = mu.reshape(2, 5, n_s).mean(axis=2).ravel()  # mean over a station's links
-        limit = np.sum(mu_station * forces) / M
+        mu_station = mu[:, :n_links].reshape(2, 5, n_s).mean(axis=2).ravel()  # over its links
+        # the run contacts carry friction too, at most mu F_r each
+        limit = (np.sum(mu_station * forces) + np.sum(mu[:, n_links:].ravel() * run)) / M
         assert np.hypot(a_world[0], a_world[1]) <= limit * (1 + 1e-9) + 1e-9
 
 

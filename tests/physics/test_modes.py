@@ -63,7 +63,7 @@ def zeta(c: float, k: float, j: float) -> float:
 
 
 def modes_by_name(state, command, mu):
-    modes = linear_modes(state, command, mu=mu)
+    modes = linear_modes(state, command, VehicleParams(), mu)
     by_name = {m.dominant: m for m in modes}
     assert sorted(by_name) == ["bounce", "pitch", "roll"], modes
     return by_name

@@ -143,7 +143,7 @@ def test_geometry_station_positions_and_dampers():
     ([P] Sec. 2.2, Table 2). Links: centres of 5 n_s equal pieces, so each station's n_s
     links average to its station's x. Unloaded depth: h + m g/(10 k)."""
     p = VehicleParams()
-    xs, cs, xl, depth = geometry(p.hull, p.suspension, p.track)
+    xs, cs, xl, depth, _, _ = geometry(p)
     np.testing.assert_allclose(xs, [1.04, 0.52, 0.0, -0.52, -1.04], rtol=0, atol=1e-15)
     np.testing.assert_array_equal(cs, [7000, 300, 300, 300, 7000] * 2)
     n_s = p.track.links_per_station
@@ -164,7 +164,7 @@ def test_substeps_per_step_rejects_non_multiples(dt):
         substeps_per_step(dt, 0.01)
     if dt == 0.015:
         with pytest.raises(ValueError, match="multiple"):
-            VehicleBatch(1, control_dt=dt)
+            VehicleBatch(1, friction=FrictionMap.uniform(0.84), control_dt=dt)
 
 
 @pytest.mark.parametrize(
@@ -198,7 +198,7 @@ def test_friction_map_rejects_bad_mu(make, shown):
     ],
 )
 def test_batch_step_rejects_bad_commands(commands):
-    batch = VehicleBatch(2)
+    batch = VehicleBatch(2, friction=FrictionMap.uniform(0.84))
     before = batch.states.copy()
     with pytest.raises(ValueError, match="commands"):
         batch.step(commands)

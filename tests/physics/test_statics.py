@@ -34,7 +34,7 @@ def test_settled_state_is_an_equilibrium(speed, mu):
     is ~1e-10 of the terms that cancel). Station forces m g / 10 each, sum m g."""
     s = settled_state(speed)
     assert s[L.Z] == H
-    dy, forces = derivative(s, np.array([speed, speed]), mu=mu)
+    dy, forces = derivative(s, np.array([speed, speed]), VehicleParams(), mu)
     np.testing.assert_allclose(forces, M * G / 10, rtol=1e-12)
     assert forces.sum() == pytest.approx(M * G, rel=1e-12)
     expected = np.zeros(L.NX)
@@ -47,7 +47,9 @@ def test_settled_state_on_any_heading(yaw):
     """Rotating the settled state about the vertical changes nothing but the direction
     of travel: dX/dt = V cos(yaw), dY/dt = V sin(yaw)."""
     v = 2.0
-    dy, forces = derivative(settled_state(v, x=3.0, y=-4.0, yaw=yaw), np.array([v, v]))
+    dy, forces = derivative(
+        settled_state(v, x=3.0, y=-4.0, yaw=yaw), np.array([v, v]), VehicleParams(), 0.84
+    )
     expected = np.zeros(L.NX)
     expected[L.X], expected[L.Y] = v * np.cos(yaw), v * np.sin(yaw)
     np.testing.assert_allclose(dy, expected, rtol=0, atol=1e-9)

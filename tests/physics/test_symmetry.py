@@ -15,10 +15,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tracked_env.physics import FrictionMap, VehicleBatch
+from tracked_env.physics import FrictionMap, VehicleBatch, VehicleParams, paper_model
 from tracked_env.physics import layout as L
+from tracked_env.physics.simulator import contact_forces, derivative
 
 from .cases import PAPER_MUS
+from .numpy_twin import draws
 
 TOL = 1e-9
 MIRRORED = {
@@ -62,9 +64,15 @@ def test_whole_state_mirrors_under_swapped_commands():
     """Two vehicles in one batch, the second given every command of the first with left
     and right swapped (random belt speeds to 8 m/s, changed every 0.5 s, mu 0.5):
     the second's state is the first's reflected (belts swapped), and its station
-    forces are the first's with the sides swapped, at every step of 10 s."""
+    forces are the first's with the sides swapped, at every step of 10 s.
+
+    With the paper's model: with the drive limits, these random commands accelerate
+    gently from rest with the tracks gripping, where the integrator amplifies the
+    rounding asymmetry of the two sides by ~1e10 in 0.5 s (found with the limits; the
+    paper's model does the same under a gentle command, e.g. 2.0 / 2.03 m/s from rest
+    on mu 0.5). The limits' mirror symmetry is checked on the equations below."""
     rng = np.random.default_rng(5)
-    batch = VehicleBatch(2, friction=FrictionMap.uniform(0.5), control_dt=0.05)
+    batch = VehicleBatch(2, paper_model(), FrictionMap.uniform(0.5), control_dt=0.05)
     for _ in range(20):
         cmd = rng.uniform(-8, 8, 2)
         for _ in range(10):
@@ -80,3 +88,30 @@ def test_whole_state_mirrors_under_swapped_commands():
                 out[1, L.STATION_FORCES], fa[::-1].ravel(), rtol=0, atol=TOL * fa.max()
             )
     assert abs(batch.states[0, L.PHI]) + abs(batch.states[0, L.R]) > 1e-3  # not trivial
+
+
+def test_derivative_with_limits_mirrors():
+    """The equations with every extension (run contacts, bump stops, drive limits) are
+    mirror symmetric: at random states (numpy_twin.draws, which reach every branch of
+    the extensions) the derivative of the reflected state under swapped commands and
+    swapped per-side friction is the reflected derivative; run-contact and station
+    forces swap sides. To 1e-9 of each component's size (or of 1 near zero)."""
+    params = VehicleParams()
+    for state, command, mu in draws(params, seed=17):
+        mirror = STATE_SIGN * state
+        mirror[L.BELTS] = state[L.BELTS][::-1]
+        d, _ = derivative(state, command, params, mu)
+        dm, _ = derivative(mirror, command[::-1], params, mu[::-1])
+        want = STATE_SIGN * d
+        want[L.BELTS] = d[L.BELTS][::-1]
+        scale = np.maximum(np.abs(want), 1.0)
+        assert np.all(np.abs(dm - want) <= TOL * scale), (state, command)
+        fa = contact_forces(state, command, params, mu)
+        fb = contact_forces(mirror, command[::-1], params, mu[::-1])
+        big = max(fa["station"].max(), 1.0)
+        np.testing.assert_allclose(
+            fb["run_contact"], fa["run_contact"].reshape(2, 2)[::-1].ravel(), atol=TOL * big
+        )
+        np.testing.assert_allclose(
+            fb["station"], fa["station"].reshape(2, 5)[::-1].ravel(), atol=TOL * big
+        )

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tracked_env.physics import TrackParams, VehicleParams
+from tracked_env.physics import TrackParams, VehicleParams, paper_model
 from tracked_env.physics import layout as L
 from tracked_env.physics.kernel import (
     AUX_BETA,
@@ -22,9 +22,10 @@ from tracked_env.physics.kernel import (
     geometry,
     rhs,
 )
-from tracked_env.physics.simulator import derivative
+from tracked_env.physics.parameters import drive_accel_limit
+from tracked_env.physics.simulator import contact_forces, derivative
 
-from .numpy_twin import draws, twin_derivative
+from .numpy_twin import belt_rates, draws, twin_derivative
 
 RTOL = 1e-9
 
@@ -43,38 +44,42 @@ def assert_agrees(got, want, what: str) -> None:
 
 def kernel_aux(state, command, params, mu_links) -> np.ndarray:
     """The auxiliary outputs of :func:`kernel.rhs` (side slip, horizontal force, ...)."""
-    hull, susp, track, _ = params
-    xs_station, c_station, xs_link, depth = geometry(hull, susp, track)
     dy, aux, jsum = np.empty(L.NX), np.empty(N_AUX), np.empty((2, N_JSUM))
-    rhs(
-        state, command, mu_links, hull, susp, track, xs_station, c_station, xs_link, depth,
-        dy, aux, jsum, False,
-    )  # fmt: skip
+    rhs(state, command, mu_links, params, geometry(params), dy, aux, jsum, False)
     return aux
 
 
 @pytest.mark.parametrize(
     "params",
-    [VehicleParams(), VehicleParams(track=TrackParams(links_per_station=3, friction_eps=0.05))],
-    ids=["default", "3-links-eps-0.05"],
+    [
+        VehicleParams(),
+        VehicleParams(track=TrackParams(links_per_station=3, friction_eps=0.05)),
+        paper_model(),
+    ],
+    ids=["default", "3-links-eps-0.05", "paper-model"],
 )
 def test_derivative_matches_numpy_twin(params):
-    """dstate/dt and the station forces agree with the twin to 1e-9 relative.
+    """dstate/dt, the station, bump-stop and run-contact forces agree with the twin to
+    1e-9 relative (with the extensions on, and with the paper's model).
 
     Per component the tolerance is 1e-9 of that component's largest magnitude over the
     draws, so cancellation (e.g. dW/dt when the station forces nearly balance gravity)
     is judged against the size of the terms, not of their small sum.
     """
-    got, want, f_got, f_want = [], [], [], []
+    got, want, f_got, f_want, c_got, c_want = [], [], [], [], [], []
     for state, command, mu in draws(params, seed=20240611):
         dy, forces = derivative(state, command, params, mu)
+        contacts = contact_forces(state, command, params, mu)
         twin = twin_derivative(state, command, params, mu)
         got.append(dy)
         want.append(twin["dstate"])
         f_got.append(forces)
         f_want.append(twin["station_forces"])
+        c_got.append(np.concatenate([contacts["bump_stop"], contacts["run_contact"]]))
+        c_want.append(np.concatenate([twin["bump_forces"], twin["run_forces"]]))
     assert_agrees(got, want, "dstate/dt")
     assert_agrees(np.ravel(f_got)[:, None], np.ravel(f_want)[:, None], "station force")
+    assert_agrees(np.ravel(c_got)[:, None], np.ravel(c_want)[:, None], "bump/run force")
 
 
 def test_draws_cover_every_station_branch():
@@ -89,6 +94,49 @@ def test_draws_cover_every_station_branch():
         clipped += np.count_nonzero((force == 0) & (compression > 0))
         clear += np.count_nonzero(compression <= 0)
     assert min(clear, clipped, loaded) >= 20, (clear, clipped, loaded)
+
+
+def test_draws_cover_every_extension_branch():
+    """The same guard for the extensions: bump stops and run contacts each clear of
+    their limit, met but with the damper pulling the force below zero (clipped), and
+    loaded, with the damping inside and beyond its ramp; and every branch of the drive
+    limits: braking clipped to a_b, driving clipped by power (a_d = eta P/(m V) < a_t)
+    and by the traction cap, unclipped, and the mean command clipped to V_max."""
+    params = VehicleParams()
+    run, bump, drive = params.run_contact, params.bump_stop, params.drive
+    count = dict.fromkeys(
+        ["bump clear", "bump clipped", "bump ramp", "bump loaded", "run clear",
+         "run clipped", "run ramp", "run loaded", "brake", "power", "traction", "free",
+         "top speed"], 0,
+    )  # fmt: skip
+    for state, command, mu in draws(params, seed=20240611):
+        twin = twin_derivative(state, command, params, mu)
+        d_bump = twin["compressions"] - bump.clearance
+        f_bump = twin["bump_forces"]
+        count["bump clear"] += np.count_nonzero(d_bump <= 0)
+        count["bump clipped"] += np.count_nonzero((d_bump > 0) & (f_bump == 0))
+        count["bump ramp"] += np.count_nonzero((f_bump > 0) & (d_bump < bump.damping_ramp))
+        count["bump loaded"] += np.count_nonzero((f_bump > 0) & (d_bump >= bump.damping_ramp))
+        d_run, f_run = twin["run_depths"], twin["run_forces"]
+        count["run clear"] += np.count_nonzero(d_run <= 0)
+        count["run clipped"] += np.count_nonzero((d_run > 0) & (f_run == 0))
+        count["run ramp"] += np.count_nonzero((f_run > 0) & (d_run < run.damping_ramp))
+        count["run loaded"] += np.count_nonzero((f_run > 0) & (d_run >= run.damping_ramp))
+        lag = belt_rates(state, command, paper_model(params))
+        limited = twin["dstate"][L.BELTS]
+        v_mean = state[L.BELTS].mean()
+        if abs(command.mean()) > drive.max_speed:
+            count["top speed"] += 1
+        elif np.allclose(limited, lag, rtol=0, atol=1e-12):
+            count["free"] += 1
+        elif lag.mean() * v_mean < 0:
+            count["brake"] += 1
+        elif drive_accel_limit(v_mean, drive, params.hull) < drive.traction_accel:
+            count["power"] += 1
+        else:
+            count["traction"] += 1
+    # >= 2 each: the damping ramps (1 cm of depth) are thin slices of the draws
+    assert min(count.values()) >= 2, count
 
 
 def test_side_slip_and_horizontal_force_match_twin():

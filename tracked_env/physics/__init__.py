@@ -4,20 +4,28 @@ from . import layout
 from .friction import FrictionMap, stack_maps
 from .parameters import (
     GEARS_TABLE_1,
+    BumpStopParams,
+    DriveParams,
     Gear,
     HullParams,
+    RunContactParams,
     SolverParams,
     SuspensionParams,
     TrackParams,
     VehicleParams,
     differential_speeds,
     gear_table,
+    paper_model,
     validate,
 )
 from .simulator import NumericalBlowUp, VehicleBatch, settled_state, substeps_per_step
 
 __all__ = [
     "GEARS_TABLE_1",
+    "BumpStopParams",
+    "DriveParams",
+    "RunContactParams",
+    "paper_model",
     "FrictionMap",
     "Gear",
     "HullParams",

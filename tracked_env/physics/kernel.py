@@ -15,6 +15,16 @@ equations are written out in ``../shared/DESIGN.md`` section 2):
   pitch and yaw moments, eq. (6);
 - transmission: a first-order lag from commanded to actual belt speed, each track.
 
+Beyond the paper (each switched off by :func:`.parameters.paper_model`): one-sided
+contacts at the sprocket and idler ends of each track run, carrying belt-driven friction
+like a link (:func:`run_contact_force`); progressive bump stops at every station
+(:func:`bump_stop_force`); drive and brake limits on the belts' mean rate
+(:func:`limit_belt_rates`).
+
+``rhs`` is assembled from small helpers, one per equation: :func:`station_force`
+(eq. 1), :func:`coulomb_friction` (eqs. 3-4) and its Jacobian, :func:`belt_lag_rates`,
+:func:`euler_kinematics`, :func:`newton_euler`, and the three extensions.
+
 Integration: ROS2, the two-stage linearly implicit Rosenbrock-W method of Verwer,
 Spee, Blom and Hundsdorfer (SIAM J. Sci. Comput. 20, 1999), second order for any
 Jacobian approximation. Its matrix holds the Jacobian of the friction forces with
@@ -29,6 +39,7 @@ Nothing here allocates Python objects or draws random numbers.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -44,11 +55,14 @@ from .layout import (
     MU_L,
     N_STATIONS,
     NX,
+    PEAK_BUMP_FORCE,
     PEAK_PITCH,
     PEAK_ROLL,
+    PEAK_RUN_FORCE,
     PEAK_SIDE_SLIP,
     PHI,
     PSI,
+    RUN_F0,
     SIDE_SLIP,
     SLIP_L,
     STATION_F0,
@@ -69,7 +83,12 @@ from .layout import (
     Y,
     Z,
 )
-from .parameters import STATIONS_PER_SIDE, unloaded_station_depth
+from .parameters import (
+    STATIONS_PER_SIDE,
+    VehicleParams,
+    drive_accel_limit,
+    unloaded_station_depth,
+)
 
 #: ROS2 parameter gamma = 1 + 1/sqrt(2) (L-stable choice, Verwer et al. 1999).
 ROS2_GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
@@ -84,10 +103,19 @@ AUX_UT_L = 3  # mean heading-forward velocity of the left track's links [m/s]
 AUX_UT_R = 4
 AUX_MU_L = 5  # mean friction coefficient under the left track
 AUX_MU_R = 6
-AUX_F0 = 7  # ten station forces
-N_AUX = AUX_F0 + N_STATIONS
-#: Sums for the friction Jacobian, per side: sum D_xx, D_xy, D_yy, x D_xy, x D_yy, x^2 D_yy.
-N_JSUM = 6
+AUX_F0 = 7  # ten station forces (spring, damper and bump stop)
+AUX_BUMP0 = AUX_F0 + N_STATIONS  # ten bump-stop forces, the same order
+AUX_RUN0 = AUX_BUMP0 + N_STATIONS  # four run-contact forces: left front, left rear, right ...
+N_RUN = 4
+N_AUX = AUX_RUN0 + N_RUN
+#: Index of the front (sprocket-end) and rear (idler-end) run contact of a track.
+RUN_FRONT = 0
+RUN_REAR = 1
+#: Sums for the friction Jacobian, per side: over the links, sum x^n D_xx, x^n D_xy,
+#: x^n D_yy for n = 0, 1, 2 (entries 0-8, n major); then D_xx, D_xy, D_yy of the front
+#: and of the rear run contact (9-11, 12-14). D = dF/ds of one point, heading axes.
+N_JSUM = 15
+JSUM_RUN = 9
 
 
 @njit(cache=True)
@@ -109,12 +137,28 @@ def sample_friction_many(grid, meta, xs, ys, out):
         out[k] = sample_friction(grid, meta, xs[k], ys[k])
 
 
+class Geometry(NamedTuple):
+    """Derived, hull-fixed layout of the contact points (from :func:`geometry`)."""
+
+    xs_station: np.ndarray  # (5,) [m] station x along the body x-axis, front first
+    c_station: np.ndarray  # (10,) [N s/m] station damping, left side first
+    xs_link: np.ndarray  # (5 n_s,) [m] link x, front first
+    depth: float  # [m] depth of a station's unloaded contact point below the CoM
+    xs_run: np.ndarray  # (2,) [m] x of the front (sprocket) and rear (idler) run contacts
+    depth_run: np.ndarray  # (2,) [m] their depth below the CoM
+
+
 @njit(cache=True)
-def geometry(hull, susp, track):
-    """Derived layout: station x (5,) [m] front first, at the centres of five equal
-    segments of the ground length; station damping (10,) [N s/m], dampers on the first
-    and last station a side, left side first; link x (5 n_s,) [m], centres of equal
-    pieces, front first; the unloaded station depth below the CoM [m]."""
+def geometry(params):
+    """The :class:`Geometry` of ``params`` (a VehicleParams).
+
+    Stations at the centres of five equal segments of the ground length, dampers on
+    the first and last station a side; links at the centres of ``5 n_s`` equal
+    pieces; the unloaded station depth puts the CoM ``cg_height`` above the ground at
+    rest. Run contacts ``front_offset`` ahead of the front station and
+    ``rear_offset`` behind the rear one, ``front_clearance`` / ``rear_clearance``
+    above the ground at rest (depth ``cg_height - clearance``)."""
+    hull, susp, track, rc = params.hull, params.suspension, params.track, params.run_contact
     xs_station = np.empty(STATIONS_PER_SIDE)
     c_station = np.empty(2 * STATIONS_PER_SIDE)
     seg = susp.ground_length / STATIONS_PER_SIDE
@@ -128,7 +172,15 @@ def geometry(hull, susp, track):
     xs_link = np.empty(n_links)
     for k in range(n_links):
         xs_link[k] = 0.5 * susp.ground_length - (k + 0.5) * susp.ground_length / n_links
-    return xs_station, c_station, xs_link, unloaded_station_depth(hull, susp)
+    xs_run = np.empty(2)
+    depth_run = np.empty(2)
+    xs_run[RUN_FRONT] = xs_station[0] + rc.front_offset
+    xs_run[RUN_REAR] = xs_station[STATIONS_PER_SIDE - 1] - rc.rear_offset
+    depth_run[RUN_FRONT] = hull.cg_height - rc.front_clearance
+    depth_run[RUN_REAR] = hull.cg_height - rc.rear_clearance
+    return Geometry(
+        xs_station, c_station, xs_link, unloaded_station_depth(hull, susp), xs_run, depth_run
+    )
 
 
 @njit(cache=True)
@@ -152,35 +204,170 @@ def rotation(y):
 
 
 @njit(cache=True)
-def sample_link_friction(y, grid, meta, susp, xs_link, depth, mu):
-    """Fill ``mu`` (2, n_links) with the friction under every link of state ``y``;
-    ``xs_link`` (n_links,): link positions [m] along the body x-axis."""
+def sample_point_friction(y, grid, meta, susp, geo, mu):
+    """Fill ``mu`` (2, n_links + 2) with the friction under every friction point of
+    state ``y``: each track's links front first, then its front and rear run contact
+    (at the ground below their hull-fixed points)."""
     r00, r01, r02, r10, r11, r12, _, _, _ = rotation(y)
+    n_links = geo.xs_link.shape[0]
     for side in range(2):
         ys = 0.5 * susp.track_width if side == 0 else -0.5 * susp.track_width
-        wx0 = y[X] + r01 * ys - r02 * depth
-        wy0 = y[Y] + r11 * ys - r12 * depth
-        for k in range(xs_link.shape[0]):
+        wx0 = y[X] + r01 * ys - r02 * geo.depth
+        wy0 = y[Y] + r11 * ys - r12 * geo.depth
+        for k in range(n_links):
             mu[side, k] = sample_friction(
-                grid, meta, wx0 + r00 * xs_link[k], wy0 + r10 * xs_link[k]
+                grid, meta, wx0 + r00 * geo.xs_link[k], wy0 + r10 * geo.xs_link[k]
+            )
+        for c in range(2):
+            xr, dr = geo.xs_run[c], geo.depth_run[c]
+            mu[side, n_links + c] = sample_friction(
+                grid,
+                meta,
+                y[X] + r00 * xr + r01 * ys - r02 * dr,
+                y[Y] + r10 * xr + r11 * ys - r12 * dr,
             )
 
 
 @njit(cache=True)
-def rhs(
-    y, cmd, mu, hull, susp, track, xs_station, c_station, xs_link, depth, dy, aux, jsum, want_jac
-):
-    """Time derivative ``dy`` (NX,) of state ``y`` under belt commands ``cmd`` (2,) [m/s].
+def station_force(comp, comp_rate, stiffness, damping):
+    """Eq. (1): one wheel station's force [N] at compression ``comp`` [m] and its rate
+    [m/s]: ``k z + c dz/dt`` in contact, never negative (the track never pulls)."""
+    if comp <= 0.0:
+        return 0.0
+    f = stiffness * comp + damping * comp_rate
+    return f if f > 0.0 else 0.0
 
-    ``mu`` (2, n_links): friction under each link. ``xs_station`` (5,) [m] and
-    ``c_station`` (10,) [N s/m]: station positions and damping; ``xs_link`` (n_links,)
-    [m]: link positions (:func:`geometry`); ``depth`` [m]: unloaded
-    station depth below the CoM. Writes the auxiliary outputs ``aux`` (N_AUX,) and, if
-    ``want_jac``, the per-side friction Jacobian sums ``jsum`` (2, N_JSUM).
+
+@njit(cache=True)
+def bump_stop_force(comp, comp_rate, bs):
+    """Extension: a station's progressive bump-stop force [N] at station compression
+    ``comp`` [m]: ``k_b d^2 + c_b min(d / d_r, 1) dz/dt`` for ``d = comp - z_b > 0``,
+    never negative; zero when ``bs.enabled`` is False (the paper's model)."""
+    d = comp - bs.clearance
+    if not bs.enabled or d <= 0.0:
+        return 0.0
+    f = bs.stiffness * d * d + bs.damping * min(d / bs.damping_ramp, 1.0) * comp_rate
+    return f if f > 0.0 else 0.0
+
+
+@njit(cache=True)
+def run_contact_force(depth, depth_rate, rc):
+    """Extension: a track-run end contact's force [N] at depth ``depth`` [m] of its
+    point below the ground: ``k_r d + c_r min(d / d_r, 1) dd/dt``, never negative;
+    zero when ``rc.enabled`` is False (the paper's model)."""
+    if not rc.enabled or depth <= 0.0:
+        return 0.0
+    f = rc.stiffness * depth + rc.damping * min(depth / rc.damping_ramp, 1.0) * depth_rate
+    return f if f > 0.0 else 0.0
+
+
+@njit(cache=True)
+def coulomb_friction(us, vs, mu_normal, eps2):
+    """Eqs. (3)-(4), regularised: the friction (F_x, F_y) [N] on a point sliding at
+    (us, vs) [m/s] under ``mu_normal`` = mu F_z [N], opposing the total sliding
+    velocity, ``-mu F_z s / rho`` with ``rho = sqrt(|s|^2 + eps^2)``; also returns
+    ``g = mu F_z / rho`` and ``rho`` for :func:`coulomb_jacobian`."""
+    rho = math.sqrt(us * us + vs * vs + eps2)
+    g = mu_normal / rho
+    return -g * us, -g * vs, g, rho
+
+
+@njit(cache=True)
+def coulomb_jacobian(us, vs, g, rho):
+    """dF/ds of :func:`coulomb_friction`: ``-(mu F_z / rho)(I - s s^T / rho^2)``, as
+    its entries (D_xx, D_xy, D_yy)."""
+    inv2 = 1.0 / (rho * rho)
+    return -g * (1.0 - us * us * inv2), g * us * vs * inv2, -g * (1.0 - vs * vs * inv2)
+
+
+@njit(cache=True)
+def belt_lag_rates(y, cmd, track):
+    """[P] Sec. 2 transmission: each belt's first-order lag rate [m/s^2] towards its
+    command, ``(V_cmd - V) / tau``."""
+    tau = track.transmission_lag
+    return (cmd[0] - y[BELT_L]) / tau, (cmd[1] - y[BELT_L + 1]) / tau
+
+
+@njit(cache=True)
+def limit_belt_rates(a_l, a_r, y, cmd, params):
+    """Extension: the belt rates (a_l, a_r) [m/s^2] under the drive and brake limits.
+
+    The commanded mean is first clipped to +-V_max (both lag rates shifted by the
+    excess over tau). Then the mean rate ``a_m`` is clipped to ``a_b`` when it slows
+    the mean belt speed ``V_m`` and to ``min(a_t, eta P / (m |V_m|))`` when it speeds
+    it up, by shifting both belts equally: the steering difference keeps the lag.
+    Returns the rates unchanged (bit for bit) when no limit binds.
     """
-    m = hull.mass
+    drive, tau = params.drive, params.track.transmission_lag
+    c_mean = 0.5 * (cmd[0] + cmd[1])
+    if c_mean > drive.max_speed:
+        shift = (c_mean - drive.max_speed) / tau
+        a_l -= shift
+        a_r -= shift
+    elif c_mean < -drive.max_speed:
+        shift = (c_mean + drive.max_speed) / tau
+        a_l -= shift
+        a_r -= shift
+    v_mean = 0.5 * (y[BELT_L] + y[BELT_L + 1])
+    a_mean = 0.5 * (a_l + a_r)
+    if a_mean * v_mean < 0.0:
+        limit = drive.brake_accel
+    else:
+        limit = drive_accel_limit(v_mean, drive, params.hull)
+    if a_mean > limit:
+        corr = limit - a_mean
+    elif a_mean < -limit:
+        corr = -limit - a_mean
+    else:
+        return a_l, a_r
+    return a_l + corr, a_r + corr
+
+
+@njit(cache=True)
+def euler_kinematics(y, vw0, vw1, vw2, dy):
+    """Position rates (world velocity of the CoM) and ZYX Euler-angle rates from the
+    body rates (p, q, r), into ``dy``."""
+    p, q, r = y[P], y[Q], y[R]
     sph, cph = math.sin(y[PHI]), math.cos(y[PHI])
     sth, cth = math.sin(y[THETA]), math.cos(y[THETA])
+    dy[X] = vw0
+    dy[Y] = vw1
+    dy[Z] = vw2
+    tth = sth / cth
+    dy[PHI] = p + (q * sph + r * cph) * tth
+    dy[THETA] = q * cph - r * sph
+    dy[PSI] = (q * sph + r * cph) / cth
+
+
+@njit(cache=True)
+def newton_euler(y, fbx, fby, fbz, mbx, mby, mbz, hull, dy):
+    """Newton-Euler in body axes, ``m (v' + w x v) = F``, ``I w' + w x I w = M``, for
+    the force and moment (body axes, about the CoM) given; into ``dy``."""
+    m = hull.mass
+    u, v, w = y[U], y[V], y[W]
+    p, q, r = y[P], y[Q], y[R]
+    ix, iy, iz = hull.inertia_roll, hull.inertia_pitch, hull.inertia_yaw
+    dy[U] = fbx / m - (q * w - r * v)
+    dy[V] = fby / m - (r * u - p * w)
+    dy[W] = fbz / m - (p * v - q * u)
+    dy[P] = (mbx - (iz - iy) * q * r) / ix
+    dy[Q] = (mby - (ix - iz) * r * p) / iy
+    dy[R] = (mbz - (iy - ix) * p * q) / iz
+
+
+@njit(cache=True)
+def rhs(y, cmd, mu, params, geo, dy, aux, jsum, want_jac):
+    """Time derivative ``dy`` (NX,) of state ``y`` under belt commands ``cmd`` (2,) [m/s].
+
+    ``mu`` (2, n_links + 2): friction under each link, then under the front and rear
+    run contacts (:func:`sample_point_friction`); ``params``: a VehicleParams;
+    ``geo``: its :func:`geometry`. Writes the auxiliary outputs ``aux`` (N_AUX,) and,
+    if ``want_jac``, the per-side friction Jacobian sums ``jsum`` (2, N_JSUM).
+    """
+    hull, susp, track = params.hull, params.suspension, params.track
+    bs, rc = params.bump_stop, params.run_contact
+    xs_station, c_station, xs_link, depth = geo.xs_station, geo.c_station, geo.xs_link, geo.depth
+    m = hull.mass
     sps, cps = math.sin(y[PSI]), math.cos(y[PSI])
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(y)
     u, v, w = y[U], y[V], y[W]
@@ -194,7 +381,7 @@ def rhs(
     zc = y[Z]
 
     ns = track.links_per_station
-    n_links = mu.shape[1]
+    n_links = xs_link.shape[0]
     eps2 = track.friction_eps * track.friction_eps
     k_s = susp.stiffness
     fx_w = 0.0  # total external force and moment about the CoM, world axes
@@ -227,12 +414,9 @@ def rhs(
         sfy = 0.0
         sxfx = 0.0
         sxfy = 0.0
-        s_xx = 0.0
-        s_xy = 0.0
-        s_yy = 0.0
-        s_xxy = 0.0
-        s_xyy = 0.0
-        s_x2yy = 0.0
+        if want_jac:
+            for e in range(N_JSUM):
+                jsum[side, e] = 0.0
         mu_sum = 0.0
         for i in range(STATIONS_PER_SIDE):
             xi = xs_station[i]
@@ -242,11 +426,10 @@ def rhs(
             rz = r20 * xi + r21 * ys - r22 * depth
             comp = -(zc + rz)
             comp_rate = -(vw2 + ww0 * ry - ww1 * rx)
-            f_s = 0.0
-            if comp > 0.0:
-                f_s = k_s * comp + c_station[side * STATIONS_PER_SIDE + i] * comp_rate
-                if f_s < 0.0:
-                    f_s = 0.0  # the track never pulls the hull down
+            f_s = station_force(comp, comp_rate, k_s, c_station[side * STATIONS_PER_SIDE + i])
+            f_b = bump_stop_force(comp, comp_rate, bs)
+            aux[AUX_BUMP0 + side * STATIONS_PER_SIDE + i] = f_b
+            f_s += f_b
             aux[AUX_F0 + side * STATIONS_PER_SIDE + i] = f_s
             fz_w += f_s
             mx_w += ry * f_s  # vertical force at (rx, ry, cz): r x F
@@ -257,28 +440,25 @@ def rhs(
                 xl = xs_link[k]
                 us = us0 + xl * dus
                 vs = vs0 + xl * dvs
-                rho = math.sqrt(us * us + vs * vs + eps2)  # eq. (3), regularised
                 mu_k = mu[side, k]
                 mu_sum += mu_k
-                g = mu_k * f_link / rho
-                fx = -g * us  # eq. (4): opposes the total sliding velocity
-                fy = -g * vs
+                fx, fy, g, rho = coulomb_friction(us, vs, mu_k * f_link, eps2)
                 sfx += fx
                 sfy += fy
                 sxfx += xl * fx
                 sxfy += xl * fy
                 if want_jac:
-                    # dF/ds = -(mu N / rho)(I - s s^T / rho^2)
-                    inv2 = 1.0 / (rho * rho)
-                    dxx = -g * (1.0 - us * us * inv2)
-                    dxy = g * us * vs * inv2
-                    dyy = -g * (1.0 - vs * vs * inv2)
-                    s_xx += dxx
-                    s_xy += dxy
-                    s_yy += dyy
-                    s_xxy += xl * dxy
-                    s_xyy += xl * dyy
-                    s_x2yy += xl * xl * dyy
+                    dxx, dxy, dyy = coulomb_jacobian(us, vs, g, rho)
+                    x2 = xl * xl
+                    jsum[side, 0] += dxx
+                    jsum[side, 1] += dxy
+                    jsum[side, 2] += dyy
+                    jsum[side, 3] += xl * dxx
+                    jsum[side, 4] += xl * dxy
+                    jsum[side, 5] += xl * dyy
+                    jsum[side, 6] += x2 * dxx
+                    jsum[side, 7] += x2 * dxy
+                    jsum[side, 8] += x2 * dyy
         # eq. (6), in 3-D: the track's force and its moment r x F about the CoM, world axes
         fwx = sfx * cps - sfy * sps
         fwy = sfx * sps + sfy * cps
@@ -291,15 +471,42 @@ def rhs(
         mx_w -= cz * fwy
         my_w += cz * fwx
         mz_w += ax * fwy + r00 * xfwy - ay * fwx - r10 * xfwx
+        # Extension: the run contacts at the sprocket and idler ends; vertical force at
+        # the point's horizontal position, friction at the ground below it, driven by
+        # the belt like a link
+        for c in range(2):
+            xr, dr = geo.xs_run[c], geo.depth_run[c]
+            rx = r00 * xr + r01 * ys - r02 * dr
+            ry = r10 * xr + r11 * ys - r12 * dr
+            rz = r20 * xr + r21 * ys - r22 * dr
+            f_r = run_contact_force(-(zc + rz), -(vw2 + ww0 * ry - ww1 * rx), rc)
+            aux[AUX_RUN0 + 2 * side + c] = f_r
+            if f_r == 0.0:
+                continue
+            fz_w += f_r
+            mx_w += ry * f_r
+            my_w -= rx * f_r
+            vx = vw0 + ww1 * cz - ww2 * ry  # ground point (rx, ry, cz): v + w x r
+            vy = vw1 + ww2 * rx - ww0 * cz
+            us = vx * cps + vy * sps - belt  # eq. (2)
+            vs = -vx * sps + vy * cps
+            fx, fy, g, rho = coulomb_friction(us, vs, mu[side, n_links + c] * f_r, eps2)
+            fwx = fx * cps - fy * sps
+            fwy = fx * sps + fy * cps
+            fh_x += fx
+            fh_y += fy
+            fx_w += fwx
+            fy_w += fwy
+            mx_w -= cz * fwy
+            my_w += cz * fwx
+            mz_w += rx * fwy - ry * fwx
+            if want_jac:
+                dxx, dxy, dyy = coulomb_jacobian(us, vs, g, rho)
+                jsum[side, JSUM_RUN + 3 * c] = dxx
+                jsum[side, JSUM_RUN + 3 * c + 1] = dxy
+                jsum[side, JSUM_RUN + 3 * c + 2] = dyy
         aux[AUX_UT_L + side] = ut0  # links are symmetric about xl = 0
         aux[AUX_MU_L + side] = mu_sum / n_links
-        if want_jac:
-            jsum[side, 0] = s_xx
-            jsum[side, 1] = s_xy
-            jsum[side, 2] = s_yy
-            jsum[side, 3] = s_xxy
-            jsum[side, 4] = s_xyy
-            jsum[side, 5] = s_x2yy
 
     # world -> body: F_b = R^T F_w, M_b = R^T M_w
     fbx = r00 * fx_w + r10 * fy_w + r20 * fz_w
@@ -308,25 +515,13 @@ def rhs(
     mbx = r00 * mx_w + r10 * my_w + r20 * mz_w
     mby = r01 * mx_w + r11 * my_w + r21 * mz_w
     mbz = r02 * mx_w + r12 * my_w + r22 * mz_w
-    ix, iy, iz = hull.inertia_roll, hull.inertia_pitch, hull.inertia_yaw
-    # kinematics: position in world axes, ZYX Euler-angle rates
-    dy[X] = vw0
-    dy[Y] = vw1
-    dy[Z] = vw2
-    tth = sth / cth
-    dy[PHI] = p + (q * sph + r * cph) * tth
-    dy[THETA] = q * cph - r * sph
-    dy[PSI] = (q * sph + r * cph) / cth
-    # Newton-Euler in body axes: m (v' + w x v) = F, I w' + w x I w = M
-    dy[U] = fbx / m - (q * w - r * v)
-    dy[V] = fby / m - (r * u - p * w)
-    dy[W] = fbz / m - (p * v - q * u)
-    dy[P] = (mbx - (iz - iy) * q * r) / ix
-    dy[Q] = (mby - (ix - iz) * r * p) / iy
-    dy[R] = (mbz - (iy - ix) * p * q) / iz
-    # transmission: first-order lag on each belt
-    dy[BELT_L] = (cmd[0] - y[BELT_L]) / track.transmission_lag
-    dy[BELT_L + 1] = (cmd[1] - y[BELT_L + 1]) / track.transmission_lag
+    euler_kinematics(y, vw0, vw1, vw2, dy)
+    newton_euler(y, fbx, fby, fbz, mbx, mby, mbz, hull, dy)
+    a_l, a_r = belt_lag_rates(y, cmd, track)
+    if params.drive.enabled:
+        a_l, a_r = limit_belt_rates(a_l, a_r, y, cmd, params)
+    dy[BELT_L] = a_l
+    dy[BELT_L + 1] = a_r
 
     uh = vw0 * cps + vw1 * sps
     vh = -vw0 * sps + vw1 * cps
@@ -336,63 +531,100 @@ def rhs(
 
 
 @njit(cache=True)
-def assemble_matrix(jsum, zc, susp, hull, gh, amat):
+def sliding_map(m0, m1, bx, by, bz, amap):
+    """``amap`` (2, 6): ds/dnu of a point whose arm from the CoM is ``b`` in body axes:
+    s = M (v_b + w_b x b) = M [I, -[b]x] nu, ``M`` = heading rows (``m0``, ``m1``) of R."""
+    for a in range(2):
+        m = m0 if a == 0 else m1
+        amap[a, 0] = m[0]
+        amap[a, 1] = m[1]
+        amap[a, 2] = m[2]
+        # m . (w x b), w x b = (q bz - r by, r bx - p bz, p by - q bx): columns p, q, r
+        amap[a, 3] = m[2] * by - m[1] * bz
+        amap[a, 4] = m[0] * bz - m[2] * bx
+        amap[a, 5] = m[1] * bx - m[0] * by
+
+
+@njit(cache=True)
+def add_quadratic(amat, a1, a2, dxx, dxy, dyy, coef):
+    """``amat`` += coef (a1^T D a2 + a2^T D a1), upper triangle, for D = [[dxx, dxy],
+    [dxy, dyy]] and ``a1``, ``a2`` (2, 6) (pass a1 is a2 with coef 1/2 for a1^T D a1)."""
+    for j in range(6):
+        t0 = dxx * a2[0, j] + dxy * a2[1, j]  # (D a2)[:, j]
+        t1 = dxy * a2[0, j] + dyy * a2[1, j]
+        u0 = dxx * a1[0, j] + dxy * a1[1, j]  # (D a1)[:, j]
+        u1 = dxy * a1[0, j] + dyy * a1[1, j]
+        for i in range(j + 1):
+            amat[i, j] += coef * (a1[0, i] * t0 + a1[1, i] * t1 + a2[0, i] * u0 + a2[1, i] * u1)
+
+
+@njit(cache=True)
+def assemble_matrix(jsum, y, params, geo, gh, amat, amaps):
     """``amat`` (6, 6) = M - gh * J_Q over (u, v, w, p, q, r); J_Q from ``jsum``.
 
-    J_Q is the friction Jacobian of the generalised forces for a level hull whose
-    contact points lie ``zc`` below the CoM: with s = A nu per link,
-    A = [[1, 0, 0, 0, -h, -y], [0, 1, 0, h, 0, x]], J_Q = sum A^T D A. It is negative
-    semidefinite, so ``amat`` is symmetric positive definite.
+    J_Q is the Jacobian of the generalised friction forces: per point, with s = A nu
+    (:func:`sliding_map`), Q = A^T F and J_Q = sum A^T D A. The links of a side lie on
+    one line, b(x) = b0 + x b1 in body axes, so A = A0 + x A1 and the link sums
+    S_n = sum x^n D of ``jsum`` give J = A0^T S0 A0 + A0^T S1 A1 + A1^T S1 A0 +
+    A1^T S2 A1; each run contact adds its own A^T D A. D is negative semidefinite, so
+    ``amat`` is symmetric positive definite. The attitude is the state's (at a level
+    hull this is the physics core's level-hull matrix). ``amaps`` (3, 2, 6): work space.
     """
+    hull, susp = params.hull, params.suspension
     for i in range(6):
         for j in range(6):
             amat[i, j] = 0.0
-    amat[0, 0] = hull.mass
-    amat[1, 1] = hull.mass
-    amat[2, 2] = hull.mass
-    amat[3, 3] = hull.inertia_roll
-    amat[4, 4] = hull.inertia_pitch
-    amat[5, 5] = hull.inertia_yaw
-    h = zc
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation(y)
+    sps, cps = math.sin(y[PSI]), math.cos(y[PSI])
+    m0 = (cps * r00 + sps * r10, cps * r01 + sps * r11, cps * r02 + sps * r12)
+    m1 = (-sps * r00 + cps * r10, -sps * r01 + cps * r11, -sps * r02 + cps * r12)
+    cz = -y[Z]
+    a0, a1, ar = amaps[0], amaps[1], amaps[2]
+    c = -gh
     for side in range(2):
         ys = 0.5 * susp.track_width if side == 0 else -0.5 * susp.track_width
-        sxx = gh * jsum[side, 0]
-        sxy = gh * jsum[side, 1]
-        syy = gh * jsum[side, 2]
-        xxy = gh * jsum[side, 3]
-        xyy = gh * jsum[side, 4]
-        x2yy = gh * jsum[side, 5]
-        # a1 = e_u - h e_q - y e_r ; b = e_v + h e_p ; e_r
-        # J = sxx a1a1' + sxy (a1b' + ba1') + xxy (a1e_r' + e_r a1') + syy bb'
-        #     + xyy (be_r' + e_r b') + x2yy e_r e_r'   (subtracted: amat = M - gh J)
-        a1u, a1q, a1r = 1.0, -h, -ys
-        # sxx a1 a1'
-        amat[0, 0] -= sxx * a1u * a1u
-        amat[0, 4] -= sxx * a1u * a1q
-        amat[0, 5] -= sxx * a1u * a1r
-        amat[4, 4] -= sxx * a1q * a1q
-        amat[4, 5] -= sxx * a1q * a1r
-        amat[5, 5] -= sxx * a1r * a1r
-        # sxy (a1 b' + b a1'), b = e_v + h e_p
-        amat[0, 1] -= sxy * a1u
-        amat[0, 3] -= sxy * a1u * h
-        amat[1, 4] -= sxy * a1q
-        amat[3, 4] -= sxy * a1q * h
-        amat[1, 5] -= sxy * a1r
-        amat[3, 5] -= sxy * a1r * h
-        # xxy (a1 e_r' + e_r a1')
-        amat[0, 5] -= xxy * a1u
-        amat[4, 5] -= xxy * a1q
-        amat[5, 5] -= 2.0 * xxy * a1r
-        # syy b b'
-        amat[1, 1] -= syy
-        amat[1, 3] -= syy * h
-        amat[3, 3] -= syy * h * h
-        # xyy (b e_r' + e_r b')
-        amat[1, 5] -= xyy
-        amat[3, 5] -= xyy * h
-        # x2yy e_r e_r'
-        amat[5, 5] -= x2yy
+        wx = r01 * ys - r02 * geo.depth  # ground point of the link at x = 0, world
+        wy = r11 * ys - r12 * geo.depth
+        # its arm in body axes, b0 = R^T (wx, wy, cz), and db/dx = b1 = R^T (r00, r10, 0)
+        sliding_map(
+            m0, m1,
+            r00 * wx + r10 * wy + r20 * cz,
+            r01 * wx + r11 * wy + r21 * cz,
+            r02 * wx + r12 * wy + r22 * cz,
+            a0,
+        )  # fmt: skip
+        # A1 = M [0, -[b1]x]: sliding_map's rate block for b1, no velocity block
+        sliding_map(m0, m1, r00 * r00 + r10 * r10, r01 * r00 + r11 * r10, r02 * r00 + r12 * r10, a1)
+        for a in range(2):
+            a1[a, 0] = 0.0
+            a1[a, 1] = 0.0
+            a1[a, 2] = 0.0
+        add_quadratic(amat, a0, a0, jsum[side, 0], jsum[side, 1], jsum[side, 2], 0.5 * c)
+        add_quadratic(amat, a0, a1, jsum[side, 3], jsum[side, 4], jsum[side, 5], c)
+        add_quadratic(amat, a1, a1, jsum[side, 6], jsum[side, 7], jsum[side, 8], 0.5 * c)
+        for k in range(2):
+            e = JSUM_RUN + 3 * k
+            if jsum[side, e] == 0.0 and jsum[side, e + 1] == 0.0 and jsum[side, e + 2] == 0.0:
+                continue  # not in contact
+            xr, dr = geo.xs_run[k], geo.depth_run[k]
+            wx = r00 * xr + r01 * ys - r02 * dr
+            wy = r10 * xr + r11 * ys - r12 * dr
+            sliding_map(
+                m0, m1,
+                r00 * wx + r10 * wy + r20 * cz,
+                r01 * wx + r11 * wy + r21 * cz,
+                r02 * wx + r12 * wy + r22 * cz,
+                ar,
+            )  # fmt: skip
+            add_quadratic(
+                amat, ar, ar, jsum[side, e], jsum[side, e + 1], jsum[side, e + 2], 0.5 * c
+            )
+    amat[0, 0] += hull.mass
+    amat[1, 1] += hull.mass
+    amat[2, 2] += hull.mass
+    amat[3, 3] += hull.inertia_roll
+    amat[4, 4] += hull.inertia_pitch
+    amat[5, 5] += hull.inertia_yaw
     for i in range(6):  # symmetric: mirror the upper triangle
         for j in range(i + 1, 6):
             amat[j, i] = amat[i, j]
@@ -474,13 +706,15 @@ def write_outputs(y, aux, hull, out):
         out[MU_L + side] = aux[AUX_MU_L + side]
     for i in range(N_STATIONS):
         out[STATION_F0 + i] = aux[AUX_F0 + i]
+    for i in range(N_RUN):
+        out[RUN_F0 + i] = aux[AUX_RUN0 + i]
 
 
 @njit(cache=True)
 def side_loads_min(aux):
-    """The lesser of the two sides' total station force [N]."""
-    left = 0.0
-    right = 0.0
+    """The lesser of the two sides' total ground load [N]: stations and run contacts."""
+    left = aux[AUX_RUN0] + aux[AUX_RUN0 + 1]
+    right = aux[AUX_RUN0 + 2] + aux[AUX_RUN0 + 3]
     for i in range(STATIONS_PER_SIDE):
         left += aux[AUX_F0 + i]
         right += aux[AUX_F0 + STATIONS_PER_SIDE + i]
@@ -488,24 +722,36 @@ def side_loads_min(aux):
 
 
 @njit(cache=True)
-def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
+def largest(aux, start, count):
+    """max(aux[start : start + count]) (a force peak over contacts) [N]."""
+    big = 0.0
+    for i in range(start, start + count):
+        big = max(big, aux[i])
+    return big
+
+
+@njit(cache=True)
+def advance_one(y, cmd, n_sub, params, geo, grid, meta, out):
     """Advance one vehicle's state ``y`` (NX,) in place by ``n_sub`` ROS2 substeps.
 
-    ``cmd`` (2,): commanded belt speeds [m/s], held over the step. ``grid`` (ny, nx),
+    ``cmd`` (2,): commanded belt speeds [m/s], held over the step; ``params``: a
+    VehicleParams (the one bundle of parameters), ``geo`` its :func:`geometry`.
+    ``grid`` (ny, nx),
     ``meta`` (NMETA,): its friction map, sampled at every link each substep. Writes
     ``out`` (NOUT,): end-of-step outputs, the substeps' peaks, and a status code; on
     a blow-up the state is left at the last good substep and stepping stops. A
     non-finite command leaves the state untouched with STATUS_BAD_COMMAND.
     """
+    hull, susp, solver = params.hull, params.suspension, params.solver
     h = solver.substep
-    xs_station, c_station, xs_link, depth = geometry(hull, susp, track)
-    mu = np.empty((2, xs_link.shape[0]))
+    mu = np.empty((2, geo.xs_link.shape[0] + 2))
     k1 = np.empty(NX)
     k2 = np.empty(NX)
     y2 = np.empty(NX)
     aux = np.empty(N_AUX)
     jsum = np.empty((2, N_JSUM))
     amat = np.empty((6, 6))
+    amaps = np.zeros((3, 2, 6))
     gh = ROS2_GAMMA * h
 
     if not (math.isfinite(cmd[0]) and math.isfinite(cmd[1])):
@@ -516,50 +762,24 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
     peak_roll = 0.0
     peak_pitch = 0.0
     min_load = np.inf
+    peak_run = 0.0
+    peak_bump = 0.0
     if status == STATUS_OK:
         for _ in range(n_sub):
-            sample_link_friction(y, grid, meta, susp, xs_link, depth, mu)
-            rhs(
-                y,
-                cmd,
-                mu,
-                hull,
-                susp,
-                track,
-                xs_station,
-                c_station,
-                xs_link,
-                depth,
-                k1,
-                aux,
-                jsum,
-                True,
-            )
+            sample_point_friction(y, grid, meta, susp, geo, mu)
+            rhs(y, cmd, mu, params, geo, k1, aux, jsum, True)
             peak_beta = max(peak_beta, abs(aux[AUX_BETA]))
             peak_roll = max(peak_roll, abs(y[PHI]))
             peak_pitch = max(peak_pitch, abs(y[THETA]))
             min_load = min(min_load, side_loads_min(aux))
-            assemble_matrix(jsum, y[Z], susp, hull, gh, amat)
+            peak_run = max(peak_run, largest(aux, AUX_RUN0, N_RUN))
+            peak_bump = max(peak_bump, largest(aux, AUX_BUMP0, N_STATIONS))
+            assemble_matrix(jsum, y, params, geo, gh, amat, amaps)
             cholesky_inplace(amat)
             implicit_solve(k1, amat, hull)
             for i in range(NX):
                 y2[i] = y[i] + h * k1[i]
-            rhs(
-                y2,
-                cmd,
-                mu,
-                hull,
-                susp,
-                track,
-                xs_station,
-                c_station,
-                xs_link,
-                depth,
-                k2,
-                aux,
-                jsum,
-                False,
-            )
+            rhs(y2, cmd, mu, params, geo, k2, aux, jsum, False)
             for i in range(NX):
                 k2[i] -= 2.0 * k1[i]
             implicit_solve(k2, amat, hull)
@@ -571,39 +791,56 @@ def advance_one(y, cmd, n_sub, hull, susp, track, solver, grid, meta, out):
             for i in range(NX):
                 y[i] = y2[i]
     # outputs from the final (last good) state, on the friction under it now
-    sample_link_friction(y, grid, meta, susp, xs_link, depth, mu)
-    rhs(y, cmd, mu, hull, susp, track, xs_station, c_station, xs_link, depth, k1, aux, jsum, False)
+    sample_point_friction(y, grid, meta, susp, geo, mu)
+    rhs(y, cmd, mu, params, geo, k1, aux, jsum, False)
     write_outputs(y, aux, hull, out)
     out[PEAK_SIDE_SLIP] = max(peak_beta, abs(aux[AUX_BETA]))
     out[PEAK_ROLL] = max(peak_roll, abs(y[PHI]))
     out[PEAK_PITCH] = max(peak_pitch, abs(y[THETA]))
     out[MIN_SIDE_LOAD] = min(min_load, side_loads_min(aux))
+    out[PEAK_RUN_FORCE] = max(peak_run, largest(aux, AUX_RUN0, N_RUN))
+    out[PEAK_BUMP_FORCE] = max(peak_bump, largest(aux, AUX_BUMP0, N_STATIONS))
     out[STATUS] = status
 
 
 @njit(cache=True, parallel=True)
 def advance_batch_parallel(
-    states, commands, n_sub, hull, susp, track, solver, grids, metas, map_index, outputs
-):
+    states, commands, n_sub, hull, susp, track, solver, run, bump, drive,
+    grids, metas, map_index, outputs,
+):  # fmt: skip
     """Advance every vehicle of a batch, ``prange`` over vehicles (see :func:`advance_one`).
 
     ``states`` (N, NX), ``commands`` (N, 2), ``grids`` (G, ny, nx), ``metas`` (G, NMETA),
     ``map_index`` (N,) int: which map each vehicle drives on; ``outputs`` (N, NOUT).
+    The parameters come as the seven groups of a VehicleParams, in its order
+    (``*params``): numba's parallel region takes flat NamedTuples of scalars, not the
+    nested bundle, which :func:`advance_one_grouped` rebuilds per vehicle.
     """
     for b in prange(states.shape[0]):
         g = map_index[b]
-        advance_one(
-            states[b], commands[b], n_sub, hull, susp, track, solver, grids[g], metas[g], outputs[b]
-        )
+        advance_one_grouped(
+            states[b], commands[b], n_sub, hull, susp, track, solver, run, bump, drive,
+            grids[g], metas[g], outputs[b],
+        )  # fmt: skip
+
+
+@njit(cache=True)
+def advance_one_grouped(
+    y, cmd, n_sub, hull, susp, track, solver, run, bump, drive, grid, meta, out
+):
+    """:func:`advance_one` with the parameter bundle passed as its seven groups."""
+    params = VehicleParams(hull, susp, track, solver, run, bump, drive)
+    advance_one(y, cmd, n_sub, params, geometry(params), grid, meta, out)
 
 
 @njit(cache=True)
 def advance_batch_serial(
-    states, commands, n_sub, hull, susp, track, solver, grids, metas, map_index, outputs
-):
+    states, commands, n_sub, hull, susp, track, solver, run, bump, drive,
+    grids, metas, map_index, outputs,
+):  # fmt: skip
     """As :func:`advance_batch_parallel`, in one thread (no thread start-up for small N)."""
+    params = VehicleParams(hull, susp, track, solver, run, bump, drive)
+    geo = geometry(params)
     for b in range(states.shape[0]):
         g = map_index[b]
-        advance_one(
-            states[b], commands[b], n_sub, hull, susp, track, solver, grids[g], metas[g], outputs[b]
-        )
+        advance_one(states[b], commands[b], n_sub, params, geo, grids[g], metas[g], outputs[b])

@@ -49,7 +49,13 @@ PEAK_ROLL = PEAK_SIDE_SLIP + 1  # max |roll| over the substeps [rad]
 PEAK_PITCH = PEAK_ROLL + 1  # max |pitch| over the substeps [rad]
 MIN_SIDE_LOAD = PEAK_PITCH + 1  # min over substeps of the lesser side's total load [N]
 STATUS = MIN_SIDE_LOAD + 1  # one of the STATUS_* codes below (stored as float)
-NOUT = STATUS + 1
+# Extensions beyond the paper (zero in the paper's manoeuvres and with paper_model()):
+RUN_F0 = STATUS + 1  # four run-contact forces [N]: left front, left rear, right front, rear
+N_RUN_CONTACTS = 4
+RUN_FORCES = slice(RUN_F0, RUN_F0 + N_RUN_CONTACTS)
+PEAK_RUN_FORCE = RUN_F0 + N_RUN_CONTACTS  # max over substeps of the largest run force [N]
+PEAK_BUMP_FORCE = PEAK_RUN_FORCE + 1  # max over substeps of the largest bump-stop force [N]
+NOUT = PEAK_BUMP_FORCE + 1
 STATION_FORCES = slice(STATION_F0, STATION_F0 + N_STATIONS)
 TRACK_SLIP = slice(SLIP_L, SLIP_R + 1)
 TRACK_MU = slice(MU_L, MU_R + 1)

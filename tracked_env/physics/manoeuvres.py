@@ -16,15 +16,15 @@ import numpy as np
 from . import layout as L
 from .friction import FrictionMap
 from .parameters import VehicleParams, differential_speeds, gear_table
-from .simulator import VehicleBatch, derivative, settled_state
+from .simulator import VehicleBatch, contact_forces, derivative, settled_state
 
 
 class SteerStep(NamedTuple):
     """One steer-step case: ``gear`` 1..7 at ``speed`` [m/s] on friction ``mu``."""
 
     speed: float
-    gear: int = 3
-    mu: float = 0.84
+    gear: int
+    mu: float
     steer: int = +1  # +1 left (ISO: positive yaw), -1 right
     third_gear_ratio: str = "measured"  # or "table" (n = 1.6), see gear_table()
 
@@ -126,8 +126,8 @@ MODE_STATES = (L.Z, L.PHI, L.THETA, L.U, L.V, L.W, L.P, L.Q, L.R)
 def linear_modes(
     state: np.ndarray,
     command: np.ndarray,
-    params: VehicleParams = VehicleParams(),
-    mu: float = 0.84,
+    params: VehicleParams,
+    mu: float,
     rel_step: float = 1e-6,
 ) -> list[Mode]:
     """Oscillatory modes of the model linearised about ``state`` under ``command``.
@@ -163,3 +163,98 @@ def linear_modes(
             )
         )
     return sorted(modes, key=lambda m: -m.frequency)
+
+
+class PitchEquilibrium(NamedTuple):
+    """Quasi-static pitch equilibrium of the hull under a steady deceleration."""
+
+    decel: float  # a [m/s^2], the deceleration the track friction gives
+    height: float  # CoM height above the ground [m]
+    pitch: float  # [rad], positive nose down
+    station_forces: np.ndarray  # (10,) [N]
+    run_forces: np.ndarray  # (4,) [N] left front, left rear, right front, right rear
+
+
+def pitch_equilibrium(
+    decel: float,
+    params: VehicleParams,
+    guess: tuple[float, float] | None = None,
+    tol: float = 1e-9,
+    max_iter: int = 60,
+) -> PitchEquilibrium | None:
+    """The hull's steady attitude while decelerating at ``decel`` [m/s^2] in a straight
+    line, or None when Newton's method finds none (beyond the fold).
+
+    Seen from the decelerating hull, it is at rest with the pseudo-force m a ahead of
+    the CoM; the track friction supplies the deceleration. Every link and run contact
+    slides forward (belts held at 0, the hull at 10 m/s) on uniform mu = a / g, so
+    each carries mu times its normal load, as gripping links of a straight-running
+    track also do (all slide at the same slip), and the friction totals m a exactly
+    when the normal loads total m g. Unknowns: CoM height and pitch; residuals: the
+    world vertical acceleration and the pitch acceleration of the kernel's derivative
+    (zero body rates, velocity horizontal in world axes). Start from ``guess``
+    (height, pitch), else the level settled state.
+    """
+    speed = 10.0
+    g = params.hull.gravity
+    mu = decel / g
+
+    def state(x):
+        z, theta = x
+        s = settled_state(0.0, params=params)
+        s[L.Z], s[L.THETA] = z, theta
+        s[L.U] = speed * np.cos(theta)  # body velocity of a world-horizontal motion
+        s[L.W] = speed * np.sin(theta)
+        s[L.BELTS] = 0.0
+        return s
+
+    def residual(x):
+        s = state(x)
+        d, _ = derivative(s, np.zeros(L.NU), params, mu)
+        theta = x[1]
+        # world vertical acceleration: R row 2 (-sin th, 0, cos th) . dv_body (w = 0)
+        return np.array([-np.sin(theta) * d[L.U] + np.cos(theta) * d[L.W], d[L.Q]])
+
+    x = np.array(guess if guess is not None else (params.hull.cg_height, 0.0), dtype=float)
+    for _ in range(max_iter):
+        r = residual(x)
+        if np.all(np.abs(r) < tol * np.array([g, g])):
+            s = state(x)
+            contacts = contact_forces(s, np.zeros(L.NU), params, mu)
+            return PitchEquilibrium(
+                decel, float(x[0]), float(x[1]), contacts["station"], contacts["run_contact"]
+            )
+        jac = np.empty((2, 2))
+        for j, e in enumerate((1e-7, 1e-8)):
+            xp, xm = x.copy(), x.copy()
+            xp[j] += e
+            xm[j] -= e
+            jac[:, j] = (residual(xp) - residual(xm)) / (2 * e)
+        try:
+            dx = np.linalg.solve(jac, -r)
+        except np.linalg.LinAlgError:
+            return None
+        # damped: no step beyond 5 cm or 3 deg, so Newton does not jump branches
+        scale = max(1.0, abs(dx[0]) / 0.05, abs(dx[1]) / np.radians(3.0))
+        x = x + dx / scale
+        if not (0.0 < x[0] < 3.0 and abs(x[1]) < 1.2):
+            return None
+    return None
+
+
+def pitch_equilibrium_curve(
+    decels: Sequence[float], params: VehicleParams
+) -> list[PitchEquilibrium | None]:
+    """:func:`pitch_equilibrium` along increasing ``decels`` [m/s^2], each solve
+    started from the previous solution (continuation); None from the first failure on
+    (the fold: no equilibrium beyond it on this branch)."""
+    out: list[PitchEquilibrium | None] = []
+    guess = None
+    for a in decels:
+        eq = pitch_equilibrium(float(a), params, guess)
+        if eq is None:
+            out.extend([None] * (len(decels) - len(out)))
+            break
+        out.append(eq)
+        guess = (eq.height, eq.pitch)
+    return out

@@ -5,6 +5,21 @@ Source abbreviations used below:
 - **[P] Table 1 / Table 2**: D. J. Purdy, "Development of a six degree of freedom
   tracked vehicle model", Cranfield University (``../shared/reference``).
 - **assumed**: not given in the paper; the comment says why the value was chosen.
+- **[CVR(T)]**: public data on the CVR(T) family as collected in issue 7 (combat mass
+  7.8-8.1 t; Jaguar J60 4.2 L petrol engine, 190 bhp = 142 kW at 4750 rpm, later the
+  Cummins BTA 5.9, 190 hp; TN15X seven-speed controlled-differential transmission; top
+  speed about 80 km/h; hull length 4.79 m, width 2.23 m, ground clearance 0.35 m;
+  0.45 m tracks; five road wheels a side, front sprocket, rear idler, no return
+  rollers). Road-wheel travel, bump-stop clearance, sprocket and idler heights, track
+  run angles, braking and acceleration figures are not public: those values below are
+  assumptions, each with how it was chosen.
+
+Beyond the paper (``RunContactParams``, ``BumpStopParams``, ``DriveParams``): the
+paper's model has no pitch equilibrium beyond about 0.56 g of deceleration and ideal
+belt-speed sources, so hard braking or full throttle pitches the hull over its end
+stations. These three groups add what the real vehicle has; each is inactive in the
+paper's validation manoeuvres, and :func:`paper_model` switches all three off to give
+the paper's model exactly.
 
 Parameters are grouped in small ``NamedTuple`` types of floats so they can be passed
 straight into the numba kernels. Derived quantities (static sinkage, unloaded station
@@ -80,6 +95,123 @@ class SolverParams(NamedTuple):
     max_pitch: float = 1.45  # [rad] Euler (ZYX) chart limit, singular at pi/2
 
 
+class RunContactParams(NamedTuple):
+    """One-sided contacts at the ends of each track run: the sprocket end (front) and
+    the idler end (rear), hull-fixed points above the ground at rest that meet it only
+    when the hull pitches far, as the real front run, sprocket and glacis do. Each
+    carries friction driven by its track's belt, like a link.
+
+    Contact force ``F = k d + c min(d / d_r, 1) dd/dt`` for depth ``d > 0`` below the
+    ground, clipped at zero (the ground never pulls), acting vertically at the point's
+    horizontal position, as a station's force does. The damping ramps in over the
+    first ``d_r`` so the force is continuous at touch-down.
+    """
+
+    enabled: bool = True  # False: the paper's model (no run contacts)
+    # dx_f [m]: front contact ahead of the front station (x = +1.04 m). Assumed: the
+    # hull reaches about 1.1 m ahead of the front station [CVR(T)] (4.79 m hull over
+    # a 2.6 m ground length); the sprocket, and the lowest point of the front run
+    # wrapping it, is taken 0.7 m ahead, inside that overhang.
+    front_offset: float = 0.7
+    # dx_r [m]: rear (idler) contact behind the rear station. Assumed: as the front
+    # (the idler sits at the rear end of the hull, a similar overhang).
+    rear_offset: float = 0.7
+    # h_f, h_r [m]: height of the contact points above the ground at static rest.
+    # Assumed: above the 0.15 m of jounce to the bump stops (BumpStopParams), so a
+    # side pressed down to its stops in roll keeps its sprocket and idler clear, and
+    # below the 0.35 m hull clearance [CVR(T)]: 0.22 m. About the front station's
+    # unloaded point that is a run angle of atan(0.22 / 0.7) = 17 deg; under steady
+    # braking the front stations compress as well, so the run meets the ground at
+    # about 7.5 deg of pitch (0.5 g) and holds 9.6 deg at 0.9 g (measured,
+    # tests/physics/test_limits.py), the 10-15 deg the issue's geometry suggests.
+    front_clearance: float = 0.22
+    rear_clearance: float = 0.22
+    # k_r [N/m]: contact stiffness, each contact. Assumed: the sprocket and idler are
+    # mounted rigidly on the hull, so the compliance is the track's rubber pads and
+    # the ground; 1 MN/m (14 times a station spring) keeps the penetration to a few
+    # cm at 1 g of braking while its frequency, about sqrt(2 k_r / (m / 2)) = 32
+    # rad/s, stays well inside the 0.01 s substep (convergence measured in
+    # tests/physics/test_limits.py).
+    stiffness: float = 1.0e6
+    # c_r [N s/m]: contact damping at full engagement, each. Assumed: about 0.4 of
+    # critical for a quarter of the hull mass on k_r, 2 * 0.4 * sqrt(k_r m / 4) = 36
+    # kN s/m, rounded to 35 kN s/m; it stops the hull hopping off the contact.
+    damping: float = 35.0e3
+    # d_r [m]: depth over which the damping ramps in. Assumed: 1 cm, small against
+    # the contact's working depth (a few cm), large against one substep's travel.
+    damping_ramp: float = 0.01
+
+
+class BumpStopParams(NamedTuple):
+    """Progressive, damped bump stop at every wheel station, for hard landings and
+    violent roll (the cases the run contacts do not cover).
+
+    Beyond the station compression ``z_b``: ``F_b = k_b (z - z_b)^2 + c_b min((z -
+    z_b) / d_r, 1) dz/dt``, clipped at zero, added to the station's eq. (1) force.
+    """
+
+    enabled: bool = True  # False: the paper's model (unlimited linear springs)
+    # z_b [m]: station compression (from the unloaded point) at which the stop is met.
+    # Assumed, as the road-wheel travel is not public: the static sinkage m g / (10 k)
+    # = 0.110 m plus 0.15 m of jounce, rounded to 0.26 m (the physics core tried a
+    # stop at the same compression; a CVR(T) torsion-bar arm has of this order of
+    # travel). The paper's manoeuvres compress a station by at most 0.16 m
+    # (tests/physics/test_limits.py shows the stop never touches in them).
+    clearance: float = 0.26
+    # k_b [N/m^2]: progressive (quadratic) stiffness. Assumed, shaped on Project
+    # Chrono's FEDA bump-stop table (12.5 kN at 50 mm, 125 kN at 60 mm of stop
+    # compression): 2e7 N/m^2 gives 12.5 kN at 25 mm, 50 kN (six static station loads)
+    # at 50 mm and 200 kN at 100 mm, progressive but soft enough at first touch for the
+    # explicit 0.01 s substep.
+    stiffness: float = 2.0e7
+    # c_b [N s/m]: bump-stop damping at full engagement (rubber stop plus the
+    # station's damper near the end of its travel). Assumed: 20 kN s/m, about 0.5 of
+    # critical for one station's share of the hull (800 kg) on the stop's stiffness
+    # at 50 mm (2 k_b 0.05 = 2 MN/m).
+    damping: float = 20.0e3
+    # d_r [m]: depth of stop compression over which the damping ramps in. Assumed: 1 cm.
+    damping_ramp: float = 0.01
+
+
+class DriveParams(NamedTuple):
+    """Drive and brake limits on the belts (beyond the paper's ideal belt-speed source).
+
+    A rate limit, not a torque balance: the paper's lag response of each belt,
+    ``(V_cmd - V) / tau``, is kept, and only the *mean* of the two belts' rates is
+    clipped, between ``-a_b`` when it slows the mean belt speed ``V_m`` (braking) and
+    ``a_d(V_m) = min(a_t, eta P / (m |V_m|))`` when it speeds it up (driving). The
+    steering difference is left to the lag: the TN15X's controlled differential
+    regenerates the inner track's power to the outer, so a steady turn at constant
+    mean speed draws (in this massless-track model) no net power. The commanded mean
+    is clipped to +-V_max, the top gear's speed. Steady states are unchanged, so are
+    the paper's steer steps (their mean command does not change).
+    """
+
+    enabled: bool = True  # False: the paper's model (ideal belt-speed sources)
+    # P [W]: engine power, Jaguar J60 4.2 L, 190 bhp at 4750 rpm [CVR(T)] (the later
+    # Cummins BTA 5.9 is also 190 hp).
+    engine_power: float = 142.0e3
+    # eta [-]: overall efficiency engine -> track (torque converter, TN15X gear train,
+    # final drives, track). Assumed: 0.75, inside the 0.7-0.85 usual for a
+    # hydrodynamic tracked-vehicle drive line (this also covers the cooling fan and
+    # ancillaries); eta P = 106.5 kW at the tracks.
+    efficiency: float = 0.75
+    # a_t [m/s^2]: low-speed cap on the mean belt acceleration (first-gear tractive
+    # effort, engine torque through the lowest ratio). Assumed: 0.3 g = 2.94 m/s^2,
+    # reached below eta P / (m a_t) = 4.6 m/s; it keeps a standing start's pitch near
+    # 4 deg (0.3 g times the 1.35 deg per m/s^2 of the pitch stiffness).
+    traction_accel: float = 2.94
+    # a_b [m/s^2]: brake capacity, as a deceleration of the mean belt speed. Assumed:
+    # 0.5 g = 4.9 m/s^2, above the 0.45 g of the common minimum for tracked
+    # equipment (a stop from 20 mph within 30 ft) and below dry-road friction (0.84);
+    # it also keeps braking on command below 12 deg of pitch.
+    brake_accel: float = 4.9
+    # V_max [m/s]: limit of the mean commanded belt speed, forward and reverse: [P]
+    # Table 1's seventh gear, 21.66 m/s = 78 km/h (the issue's "about 80 km/h"; the
+    # reverse range is assumed as fast, having no figure for it).
+    max_speed: float = 21.66
+
+
 class Gear(NamedTuple):
     """One row of [P] Table 1."""
 
@@ -118,12 +250,41 @@ def gear_table(third_gear_ratio: str = "measured") -> tuple[Gear, ...]:
 
 
 class VehicleParams(NamedTuple):
-    """All parameter groups together."""
+    """All parameter groups together: the one bundle the kernels take.
+
+    The defaults are the paper's vehicle with its real limits (run contacts, bump
+    stops, drive and brake limits); :func:`paper_model` gives the paper's model exactly.
+    """
 
     hull: HullParams = HullParams()
     suspension: SuspensionParams = SuspensionParams()
     track: TrackParams = TrackParams()
     solver: SolverParams = SolverParams()
+    run_contact: RunContactParams = RunContactParams()
+    bump_stop: BumpStopParams = BumpStopParams()
+    drive: DriveParams = DriveParams()
+
+
+def paper_model(params: VehicleParams = VehicleParams()) -> VehicleParams:
+    """``params`` with the extensions beyond the paper switched off: Purdy's model
+    exactly (ideal belt-speed sources with the 1 s lag, unlimited linear springs, no
+    track-run contacts)."""
+    return params._replace(
+        run_contact=params.run_contact._replace(enabled=False),
+        bump_stop=params.bump_stop._replace(enabled=False),
+        drive=params.drive._replace(enabled=False),
+    )
+
+
+@njit(cache=True)
+def drive_accel_limit(speed: float, drive: DriveParams, hull: HullParams) -> float:
+    """a_d [m/s^2]: largest mean belt acceleration when driving at mean belt speed
+    ``speed`` [m/s]: ``min(a_t, eta P / (m |V|))``, the tractive power ``eta P`` spent
+    on accelerating the hull's mass ``m`` (used by :func:`.kernel.limit_belt_rates`)."""
+    power = drive.efficiency * drive.engine_power
+    if power >= drive.traction_accel * hull.mass * abs(speed):
+        return drive.traction_accel
+    return power / (hull.mass * abs(speed))
 
 
 # ---------------------------------------------------------------- derived quantities
@@ -200,7 +361,7 @@ def validate(params: VehicleParams) -> VehicleParams:
                 isinstance(value, (int, float)) and math.isfinite(value),
                 "a finite number",
             )
-    h, s, t, v = params
+    h, s, t, v, rc, bs, dr = params
     for name in ("mass", "inertia_roll", "inertia_pitch", "inertia_yaw", "cg_height", "gravity"):
         _require(f"HullParams.{name}", getattr(h, name), getattr(h, name) > 0, "> 0")
     for name in ("stiffness", "track_width", "ground_length"):
@@ -219,4 +380,15 @@ def validate(params: VehicleParams) -> VehicleParams:
     for name in ("max_speed", "max_rate"):
         _require(f"SolverParams.{name}", getattr(v, name), getattr(v, name) > 0, "> 0")
     _require("SolverParams.max_pitch", v.max_pitch, 0 < v.max_pitch < math.pi / 2, "in (0, pi/2)")
+    for group in (rc, bs, dr):
+        _require(
+            f"{type(group).__name__}.enabled",
+            group.enabled,
+            isinstance(group.enabled, bool),
+            "True or False",
+        )
+        for name, value in group._asdict().items():
+            if name != "enabled":
+                _require(f"{type(group).__name__}.{name}", value, value > 0, "> 0")
+    _require("DriveParams.efficiency", dr.efficiency, dr.efficiency <= 1, "in (0, 1]")
     return params

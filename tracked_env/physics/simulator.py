@@ -9,14 +9,18 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numba
 import numpy as np
 
 from . import layout as L
 from .friction import FrictionMap, fill_slot, stack_maps
 from .kernel import (
+    AUX_BUMP0,
     AUX_F0,
+    AUX_RUN0,
     N_AUX,
     N_JSUM,
+    N_RUN,
     advance_batch_parallel,
     advance_batch_serial,
     geometry,
@@ -28,6 +32,18 @@ from .parameters import VehicleParams, validate
 #: thread, where the thread start-up would cost more than it saves (measured with
 #: ``python -m eval.bench physics``).
 PARALLEL_MIN_BATCH = 4
+
+
+def compiled_for(kernel, *args):
+    """The compiled overload of numba ``kernel`` for the numba types of ``args``, to
+    call directly with arguments of exactly those types.
+
+    The dispatcher re-derives the type of the nested parameter bundle on every call
+    (about 9 us, a third of a single vehicle's step; measured), so
+    :class:`VehicleBatch`, which owns its arrays and always builds them with the same
+    dtypes, layouts and ranks, resolves the overload once instead.
+    """
+    return kernel.compile(tuple(numba.typeof(a) for a in args))
 
 
 class NumericalBlowUp(RuntimeError):
@@ -76,17 +92,25 @@ def substeps_per_step(control_dt: float, substep: float) -> int:
     return n
 
 
+#: Placeholder filling the slot of a vehicle not yet given a map. Never driven on:
+#: :meth:`VehicleBatch.step` and :meth:`VehicleBatch.refresh` refuse until every
+#: vehicle has its map, so its value (0) is no friction assumption.
+_NO_MAP = FrictionMap.uniform(0.0)
+
+
 class VehicleBatch:
     """N vehicles, their states (N, NX) and outputs (N, NOUT), advanced together.
 
-    ``friction`` is one :class:`FrictionMap` for all, or a sequence of N maps.
+    ``friction`` is one :class:`FrictionMap` for all, or a sequence of N maps; or
+    ``None``, and then every vehicle must be given its map by :meth:`set_map` (or all
+    by :meth:`set_friction`) before it is stepped: no friction is assumed.
     """
 
     def __init__(
         self,
         n: int,
         params: VehicleParams = VehicleParams(),
-        friction: FrictionMap | Sequence[FrictionMap] = FrictionMap.uniform(0.84),
+        friction: FrictionMap | Sequence[FrictionMap] | None = None,
         control_dt: float = 0.1,
     ):
         if not (isinstance(n, (int, np.integer)) and n >= 1):
@@ -98,10 +122,18 @@ class VehicleBatch:
         self.states = np.tile(settled_state(params=params), (self.n, 1))
         self.outputs = np.zeros((self.n, L.NOUT))
         self.sim_time = np.zeros(self.n)
-        self.set_friction(friction)
-        self._kernel = (
-            advance_batch_parallel if self.n >= PARALLEL_MIN_BATCH else advance_batch_serial
-        )
+        if friction is None:  # placeholder slots until set_map fills them
+            self.set_friction([_NO_MAP] * self.n)
+            self._unmapped = set(range(self.n))
+        else:
+            self.set_friction(friction)
+        kernel = advance_batch_parallel if self.n >= PARALLEL_MIN_BATCH else advance_batch_serial
+        # the argument types step() passes (see compiled_for): states, commands, n_sub,
+        # the seven parameter groups, grids, metas, map_index, outputs
+        self._kernel = compiled_for(
+            kernel, self.states, np.zeros((self.n, L.NU)), self.n_sub, *self.params,
+            self.grids, self.metas, self.map_index, self.outputs,
+        )  # fmt: skip
 
     def set_friction(self, friction: FrictionMap | Sequence[FrictionMap]) -> None:
         """One map for every vehicle, or one per vehicle (then :meth:`set_map` can
@@ -115,6 +147,7 @@ class VehicleBatch:
                 raise ValueError(f"friction must be one FrictionMap or {self.n} of them")
             self.map_index = np.arange(self.n, dtype=np.int64)
         self.maps = maps
+        self._unmapped = set()
         self.grids, self.metas = stack_maps(maps)
 
     def set_map(self, index: int, fmap: FrictionMap) -> None:
@@ -131,6 +164,7 @@ class VehicleBatch:
             self.grids = grids
         fill_slot(self.grids[index], fmap.grid)
         self.metas[index] = fmap.meta
+        self._unmapped.discard(index)
 
     def reset(self, index: int, state: np.ndarray) -> None:
         """Put vehicle ``index`` into ``state`` (NX,) and zero its clock."""
@@ -145,11 +179,18 @@ class VehicleBatch:
         """Recompute vehicle ``index``'s outputs from its state, without advancing time."""
         i = slice(index, index + 1)
         g = self.map_index[index]
-        h, s, t, v = self.params
+        self._require_maps()
         advance_batch_serial(
-            self.states[i], self.states[i, L.BELTS].copy(), 0, h, s, t, v,
+            self.states[i], self.states[i, L.BELTS].copy(), 0, *self.params,
             self.grids[g : g + 1], self.metas[g : g + 1], np.zeros(1, np.int64), self.outputs[i],
         )  # fmt: skip
+
+    def _require_maps(self) -> None:
+        if self._unmapped:
+            raise ValueError(
+                f"vehicles {sorted(self._unmapped)} have no friction map: pass friction= "
+                "to VehicleBatch or call set_map / set_friction first"
+            )
 
     def step(self, commands: np.ndarray, raise_on_blowup: bool = True) -> np.ndarray:
         """Advance every vehicle one control interval under belt ``commands`` (N, 2) [m/s].
@@ -166,9 +207,10 @@ class VehicleBatch:
             raise ValueError(
                 f"commands must be finite; commands[{bad[0]}, {bad[1]}] is {cmd[tuple(bad)]!r}"
             )
-        h, s, t, v = self.params
+        if self._unmapped:
+            self._require_maps()
         self._kernel(
-            self.states, cmd, self.n_sub, h, s, t, v,
+            self.states, cmd, self.n_sub, *self.params,
             self.grids, self.metas, self.map_index, self.outputs,
         )  # fmt: skip
         self.sim_time += self.control_dt
@@ -182,18 +224,39 @@ class VehicleBatch:
 def derivative(
     state: np.ndarray,
     command: np.ndarray,
-    params: VehicleParams = VehicleParams(),
-    mu: float | np.ndarray = 0.84,
+    params: VehicleParams,
+    mu: float | np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The kernel's time derivative of one ``state`` (NX,) under ``command`` (2,) [m/s].
 
-    ``mu`` is a friction coefficient for every link, or an array (2, n_links).
+    ``mu`` is a friction coefficient for every friction point, or an array (2,
+    n_links + 2): each track's links front first, then its front and rear run contact.
     Returns ``(dstate_dt, station_forces)``: (NX,) in SI units per second and (10,) [N].
     For analysis and tests; the simulator steps through :class:`VehicleBatch`.
     """
-    hull, susp, track, _ = validate(params)
-    xs_station, c_station, xs_link, depth = geometry(hull, susp, track)
-    mu_links = np.broadcast_to(np.asarray(mu, dtype=np.float64), (2, xs_link.size)).copy()
+    dy, aux = _derivative_aux(state, command, params, mu)
+    return dy, aux[AUX_F0 : AUX_F0 + L.N_STATIONS].copy()
+
+
+def contact_forces(
+    state: np.ndarray, command: np.ndarray, params: VehicleParams, mu: float | np.ndarray
+) -> dict[str, np.ndarray]:
+    """The contact forces [N] of the kernel at ``state`` (as :func:`derivative`):
+    ``station`` (10,) (spring, damper and bump stop), ``bump_stop`` (10,) (its part)
+    and ``run_contact`` (4,): left front, left rear, right front, right rear."""
+    _, aux = _derivative_aux(state, command, params, mu)
+    return {
+        "station": aux[AUX_F0 : AUX_F0 + L.N_STATIONS].copy(),
+        "bump_stop": aux[AUX_BUMP0 : AUX_BUMP0 + L.N_STATIONS].copy(),
+        "run_contact": aux[AUX_RUN0 : AUX_RUN0 + N_RUN].copy(),
+    }
+
+
+def _derivative_aux(state, command, params, mu):
+    params = validate(params)
+    geo = geometry(params)
+    n_points = geo.xs_link.size + 2
+    mu_points = np.broadcast_to(np.asarray(mu, dtype=np.float64), (2, n_points)).copy()
     y = np.ascontiguousarray(state, dtype=np.float64)
     cmd = np.ascontiguousarray(command, dtype=np.float64)
     if y.shape != (L.NX,) or cmd.shape != (L.NU,):
@@ -201,20 +264,5 @@ def derivative(
     dy = np.empty(L.NX)
     aux = np.empty(N_AUX)
     jsum = np.empty((2, N_JSUM))
-    rhs(
-        y,
-        cmd,
-        mu_links,
-        hull,
-        susp,
-        track,
-        xs_station,
-        c_station,
-        xs_link,
-        depth,
-        dy,
-        aux,
-        jsum,
-        False,
-    )
-    return dy, aux[AUX_F0 : AUX_F0 + L.N_STATIONS].copy()
+    rhs(y, cmd, mu_points, params, geo, dy, aux, jsum, False)
+    return dy, aux
