@@ -46,6 +46,8 @@ class ManoeuvreResult:
     peak_side_slip: np.ndarray
     peak_roll: np.ndarray
     status: np.ndarray
+    peak_run_force: np.ndarray  # [N] largest run-contact force over each step's substeps
+    peak_bump_force: np.ndarray  # [N] largest bump-stop force over each step's substeps
     final_state: np.ndarray  # (n_cases, NX) state at the end, e.g. to linearise about
     command: np.ndarray  # (n_cases, 2) belt commands after the steer step [m/s]
 
@@ -87,7 +89,8 @@ def steer_step(
         turning[i] = differential_speeds(c.speed, gear.steer_ratio, c.steer)
     n_samples = int(round(duration / sample_dt))
     keys = ("x", "y", "yaw", "roll", "pitch", "side_slip", "speed", "yaw_rate", "lat_accel")
-    hist = {k: np.empty((n, n_samples)) for k in keys + ("peak_side_slip", "peak_roll", "status")}
+    peaks = ("peak_side_slip", "peak_roll", "status", "peak_run_force", "peak_bump_force")
+    hist = {k: np.empty((n, n_samples)) for k in keys + peaks}
     t = (np.arange(n_samples) + 1) * sample_dt
     for k in range(n_samples):
         cmd = turning if t[k] - sample_dt >= steer_on_at - 1e-9 else straight
@@ -105,6 +108,8 @@ def steer_step(
         hist["peak_side_slip"][:, k] = out[:, L.PEAK_SIDE_SLIP]
         hist["peak_roll"][:, k] = out[:, L.PEAK_ROLL]
         hist["status"][:, k] = out[:, L.STATUS]
+        hist["peak_run_force"][:, k] = out[:, L.PEAK_RUN_FORCE]
+        hist["peak_bump_force"][:, k] = out[:, L.PEAK_BUMP_FORCE]
     return ManoeuvreResult(t=t, final_state=batch.states.copy(), command=turning, **hist)
 
 

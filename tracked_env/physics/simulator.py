@@ -179,7 +179,8 @@ class VehicleBatch:
         """Recompute vehicle ``index``'s outputs from its state, without advancing time."""
         i = slice(index, index + 1)
         g = self.map_index[index]
-        self._require_maps()
+        if index in self._unmapped:
+            self._require_maps()
         advance_batch_serial(
             self.states[i], self.states[i, L.BELTS].copy(), 0, *self.params,
             self.grids[g : g + 1], self.metas[g : g + 1], np.zeros(1, np.int64), self.outputs[i],
