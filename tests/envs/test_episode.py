@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from tracked_env.config import FrictionConfig
-from tracked_env.physics import FrictionMap, differential_speeds, gear_table
+from tracked_env.physics import FrictionMap, differential_speeds, gear_table, paper_model
 
 from .conftest import ENV_IDS, GEAR_ID, TRACKS_ID
 
@@ -331,11 +331,13 @@ def test_friction_step_on_the_open_course():
 
 
 def test_pitch_over_under_violent_braking_is_a_rollover_not_numerical():
-    """Full reverse from 8 m/s on mu 0.9: braking at ~mu g with the ground force 0.9 m
-    below the CoM pitches the hull over its front stations (no bump stops in the
-    model). The peak pitch over the step passes rollover_pitch and the episode ends
-    as "rollover" long before the Euler-angle chart's limit (a numerical failure)."""
-    env = gym.make(TRACKS_ID, course="open", friction=0.9)
+    """Full reverse from 8 m/s on mu 0.9 with the paper's model (``paper_model()``: no
+    drive limits, run contacts or bump stops; the default vehicle does not pitch over,
+    tests/envs/test_vehicle_limits.py): braking at ~mu g with the ground force 0.9 m
+    below the CoM pitches the hull over its front stations. The peak pitch over the
+    step passes rollover_pitch and the episode ends as "rollover" long before the
+    Euler-angle chart's limit (a numerical failure)."""
+    env = gym.make(TRACKS_ID, course="open", friction=0.9, vehicle_params=paper_model())
     env.reset(seed=0, options={"initial_speed": 8.0})
     limit = env.unwrapped.cfg.events.rollover_pitch
     for _ in range(100):

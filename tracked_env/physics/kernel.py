@@ -208,6 +208,9 @@ def sample_point_friction(y, grid, meta, susp, geo, mu):
     """Fill ``mu`` (2, n_links + 2) with the friction under every friction point of
     state ``y``: each track's links front first, then its front and rear run contact
     (at the ground below their hull-fixed points)."""
+    if grid.shape[0] == 1 and grid.shape[1] == 1:  # uniform friction: no lookups
+        mu[:, :] = grid[0, 0]
+        return
     r00, r01, r02, r10, r11, r12, _, _, _ = rotation(y)
     n_links = geo.xs_link.shape[0]
     for side in range(2):
@@ -414,9 +417,7 @@ def rhs(y, cmd, mu, params, geo, dy, aux, jsum, want_jac):
         sfy = 0.0
         sxfx = 0.0
         sxfy = 0.0
-        if want_jac:
-            for e in range(N_JSUM):
-                jsum[side, e] = 0.0
+        j0 = j1 = j2 = j3 = j4 = j5 = j6 = j7 = j8 = 0.0  # link sums for jsum
         mu_sum = 0.0
         for i in range(STATIONS_PER_SIDE):
             xi = xs_station[i]
@@ -450,15 +451,15 @@ def rhs(y, cmd, mu, params, geo, dy, aux, jsum, want_jac):
                 if want_jac:
                     dxx, dxy, dyy = coulomb_jacobian(us, vs, g, rho)
                     x2 = xl * xl
-                    jsum[side, 0] += dxx
-                    jsum[side, 1] += dxy
-                    jsum[side, 2] += dyy
-                    jsum[side, 3] += xl * dxx
-                    jsum[side, 4] += xl * dxy
-                    jsum[side, 5] += xl * dyy
-                    jsum[side, 6] += x2 * dxx
-                    jsum[side, 7] += x2 * dxy
-                    jsum[side, 8] += x2 * dyy
+                    j0 += dxx
+                    j1 += dxy
+                    j2 += dyy
+                    j3 += xl * dxx
+                    j4 += xl * dxy
+                    j5 += xl * dyy
+                    j6 += x2 * dxx
+                    j7 += x2 * dxy
+                    j8 += x2 * dyy
         # eq. (6), in 3-D: the track's force and its moment r x F about the CoM, world axes
         fwx = sfx * cps - sfy * sps
         fwy = sfx * sps + sfy * cps
@@ -471,6 +472,18 @@ def rhs(y, cmd, mu, params, geo, dy, aux, jsum, want_jac):
         mx_w -= cz * fwy
         my_w += cz * fwx
         mz_w += ax * fwy + r00 * xfwy - ay * fwx - r10 * xfwx
+        if want_jac:
+            jsum[side, 0] = j0
+            jsum[side, 1] = j1
+            jsum[side, 2] = j2
+            jsum[side, 3] = j3
+            jsum[side, 4] = j4
+            jsum[side, 5] = j5
+            jsum[side, 6] = j6
+            jsum[side, 7] = j7
+            jsum[side, 8] = j8
+            for e in range(JSUM_RUN, N_JSUM):
+                jsum[side, e] = 0.0
         # Extension: the run contacts at the sprocket and idler ends; vertical force at
         # the point's horizontal position, friction at the ground below it, driven by
         # the belt like a link
@@ -568,7 +581,7 @@ def assemble_matrix(jsum, y, params, geo, gh, amat, amaps):
     S_n = sum x^n D of ``jsum`` give J = A0^T S0 A0 + A0^T S1 A1 + A1^T S1 A0 +
     A1^T S2 A1; each run contact adds its own A^T D A. D is negative semidefinite, so
     ``amat`` is symmetric positive definite. The attitude is the state's (at a level
-    hull this is the physics core's level-hull matrix). ``amaps`` (3, 2, 6): work space.
+    hull this is the physics core's level-hull matrix). ``amaps`` (5, 2, 6): work space.
     """
     hull, susp = params.hull, params.suspension
     for i in range(6):
@@ -599,9 +612,23 @@ def assemble_matrix(jsum, y, params, geo, gh, amat, amaps):
             a1[a, 0] = 0.0
             a1[a, 1] = 0.0
             a1[a, 2] = 0.0
-        add_quadratic(amat, a0, a0, jsum[side, 0], jsum[side, 1], jsum[side, 2], 0.5 * c)
-        add_quadratic(amat, a0, a1, jsum[side, 3], jsum[side, 4], jsum[side, 5], c)
-        add_quadratic(amat, a1, a1, jsum[side, 6], jsum[side, 7], jsum[side, 8], 0.5 * c)
+        # J = A0^T (S0 A0 + S1 A1) + A1^T (S1 A0 + S2 A1), upper triangle
+        t0, t1 = amaps[3], amaps[4]
+        s0xx, s0xy, s0yy = jsum[side, 0], jsum[side, 1], jsum[side, 2]
+        s1xx, s1xy, s1yy = jsum[side, 3], jsum[side, 4], jsum[side, 5]
+        s2xx, s2xy, s2yy = jsum[side, 6], jsum[side, 7], jsum[side, 8]
+        for j in range(6):
+            a0x, a0y, a1x, a1y = a0[0, j], a0[1, j], a1[0, j], a1[1, j]
+            t0[0, j] = s0xx * a0x + s0xy * a0y + s1xx * a1x + s1xy * a1y
+            t0[1, j] = s0xy * a0x + s0yy * a0y + s1xy * a1x + s1yy * a1y
+            t1[0, j] = s1xx * a0x + s1xy * a0y + s2xx * a1x + s2xy * a1y
+            t1[1, j] = s1xy * a0x + s1yy * a0y + s2xy * a1x + s2yy * a1y
+        for j in range(6):
+            for i in range(j + 1):
+                amat[i, j] += c * (
+                    a0[0, i] * t0[0, j] + a0[1, i] * t0[1, j]
+                    + a1[0, i] * t1[0, j] + a1[1, i] * t1[1, j]
+                )  # fmt: skip
         for k in range(2):
             e = JSUM_RUN + 3 * k
             if jsum[side, e] == 0.0 and jsum[side, e + 1] == 0.0 and jsum[side, e + 2] == 0.0:
@@ -751,7 +778,7 @@ def advance_one(y, cmd, n_sub, params, geo, grid, meta, out):
     aux = np.empty(N_AUX)
     jsum = np.empty((2, N_JSUM))
     amat = np.empty((6, 6))
-    amaps = np.zeros((3, 2, 6))
+    amaps = np.zeros((5, 2, 6))
     gh = ROS2_GAMMA * h
 
     if not (math.isfinite(cmd[0]) and math.isfinite(cmd[1])):

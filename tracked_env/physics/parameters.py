@@ -155,8 +155,9 @@ class BumpStopParams(NamedTuple):
     # Assumed, as the road-wheel travel is not public: the static sinkage m g / (10 k)
     # = 0.110 m plus 0.15 m of jounce, rounded to 0.26 m (the physics core tried a
     # stop at the same compression; a CVR(T) torsion-bar arm has of this order of
-    # travel). The paper's manoeuvres compress a station by at most 0.16 m
-    # (tests/physics/test_limits.py shows the stop never touches in them).
+    # travel). The paper's Figs 7-9 compress a station by at most 0.16 m, the Fig 6
+    # sweep to 0.6 g by 0.24 m (measured; tests/physics/test_limits.py shows the stop
+    # never touches in them).
     clearance: float = 0.26
     # k_b [N/m^2]: progressive (quadratic) stiffness. Assumed, shaped on Project
     # Chrono's FEDA bump-stop table (12.5 kN at 50 mm, 125 kN at 60 mm of stop

@@ -127,13 +127,26 @@ class VehicleBatch:
             self._unmapped = set(range(self.n))
         else:
             self.set_friction(friction)
+        self._kernel = self._resolve_kernel()
+
+    def _resolve_kernel(self):
+        """The compiled batch kernel for this batch's argument types (see compiled_for):
+        states, commands, n_sub, the seven parameter groups, grids, metas, map_index,
+        outputs."""
         kernel = advance_batch_parallel if self.n >= PARALLEL_MIN_BATCH else advance_batch_serial
-        # the argument types step() passes (see compiled_for): states, commands, n_sub,
-        # the seven parameter groups, grids, metas, map_index, outputs
-        self._kernel = compiled_for(
+        return compiled_for(
             kernel, self.states, np.zeros((self.n, L.NU)), self.n_sub, *self.params,
             self.grids, self.metas, self.map_index, self.outputs,
         )  # fmt: skip
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        del state["_kernel"]  # a compiled function does not pickle: resolved again
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._kernel = self._resolve_kernel()
 
     def set_friction(self, friction: FrictionMap | Sequence[FrictionMap]) -> None:
         """One map for every vehicle, or one per vehicle (then :meth:`set_map` can
