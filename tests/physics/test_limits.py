@@ -3,8 +3,9 @@ and brake limits (``RunContactParams``, ``BumpStopParams``, ``DriveParams``).
 
 Hand figures used below, from [P] Table 2 and ``parameters.py``: m = 7938 kg, g = 9.81,
 h = 0.9 m; stations at +-1.04, +-0.52, 0 m, k = 70.5 kN/m. The paper's pitch stiffness
-2 k sum x^2 = 2 * 5 * ... = 381 kN m/rad (both sides) less the gravity term m g h =
-70 kN m/rad leaves ~311 kN m/rad, so pitch grows by m h / 311e3 = 1.3 deg per m/s^2 of
+k sum x^2 over both sides = 70.5e3 * 4 (1.04^2 + 0.52^2) = 381 kN m/rad, less the
+gravity term m g d = 78.7 kN m/rad (d = 1.011 m, the depth of the station points),
+leaves 303 kN m/rad, so pitch grows by m h / 303e3 = 1.33 deg per 0.1 g of
 deceleration until the rear stations lift (~0.46 g); the paper's model then folds at
 about 0.56 g (no pitch equilibrium beyond). Drive: eta P = 0.75 * 142 kW = 106.5 kW,
 traction cap a_t = 2.94 m/s^2, crossing to the power limit at V* = eta P / (m a_t) =
@@ -103,7 +104,7 @@ def test_paper_model_folds_near_056_g(equilibria):
     """The issue's measurement, reproduced: the paper's model has no pitch equilibrium
     beyond about 0.558 g, at about 10 deg. On the 0.02 g grid the last equilibrium is
     at 0.54 or 0.56 g; below the lift-off (~0.46 g) pitch is linear, 1.33 deg per 0.1 g
-    (= m h g / 311 kN m/rad * 0.1, above), to 3%."""
+    (= m h 0.1 g / 303 kN m/rad, above), to 3%."""
     a, eqs = equilibria["paper"]
     last = max(x for x, e in zip(a, eqs, strict=True) if e is not None)
     assert last in (0.54, 0.56)
@@ -272,8 +273,8 @@ def test_peak_pitch_converged_in_the_substep(command_runs):
     """Halving the 0.01 s substep moves the peak pitch of every manoeuvre above that
     pitches the hull more than 5 deg (the braking and standing-start cases, which the
     limits are for) by less than 3% (issue acceptance): the stiffest new term, the run
-    contact, has a frequency of about sqrt(2 k_r / (m/2)) = 32 rad/s, resolved by 20
-    substeps a period. The gentler ones (power-limited driving at speed, 2-3 deg) move
+    contact pair, bounces half the hull at about sqrt(2 k_r / (m/2)) = 22 rad/s, a
+    period of 28 substeps. The gentler ones (power-limited driving at speed, 2-3 deg) move
     by at most 0.15 deg (measured 0.10 deg, 4.5% of 2.3 deg: their peak is a slip
     transient of a few mm/s, closer to the friction's eps)."""
     _, peak, _, _ = command_runs

@@ -28,9 +28,13 @@ like a link (:func:`run_contact_force`); progressive bump stops at every station
 Integration: ROS2, the two-stage linearly implicit Rosenbrock-W method of Verwer,
 Spee, Blom and Hundsdorfer (SIAM J. Sci. Comput. 20, 1999), second order for any
 Jacobian approximation. Its matrix holds the Jacobian of the friction forces with
-respect to the six body velocities (level-hull approximation), which is where the
-stiffness is: near zero slip friction acts like a damper of rate ``mu N / eps``.
-The rest of the dynamics is treated explicitly.
+respect to the six body velocities, which is where the stiffness is: near zero slip
+friction acts like a damper of rate ``mu N / eps``. The rest of the dynamics is
+treated explicitly. The Jacobian is taken at the hull's real attitude (the physics
+core took it for a level hull): with the hull pitched several degrees under sustained
+traction, which the paper's model never reached (it pitched over), the level-hull
+matrix left the friction's coupling to w unresolved and the track force chattered
+between +-mu N from one substep to the next.
 
 All arrays are float64 in SI units; indices are the names in :mod:`.layout`.
 Nothing here allocates Python objects or draws random numbers.

@@ -129,8 +129,9 @@ class RunContactParams(NamedTuple):
     # k_r [N/m]: contact stiffness, each contact. Assumed: the sprocket and idler are
     # mounted rigidly on the hull, so the compliance is the track's rubber pads and
     # the ground; 1 MN/m (14 times a station spring) keeps the penetration to a few
-    # cm at 1 g of braking while its frequency, about sqrt(2 k_r / (m / 2)) = 32
-    # rad/s, stays well inside the 0.01 s substep (convergence measured in
+    # cm at 1 g of braking while its frequency, the front pair under half the hull
+    # about sqrt(2 k_r / (m / 2)) = 22 rad/s (a 0.28 s period), stays well inside
+    # the 0.01 s substep (convergence measured in
     # tests/physics/test_limits.py).
     stiffness: float = 1.0e6
     # c_r [N s/m]: contact damping at full engagement, each. Assumed: about 0.4 of
@@ -166,9 +167,10 @@ class BumpStopParams(NamedTuple):
     # explicit 0.01 s substep.
     stiffness: float = 2.0e7
     # c_b [N s/m]: bump-stop damping at full engagement (rubber stop plus the
-    # station's damper near the end of its travel). Assumed: 20 kN s/m, about 0.5 of
-    # critical for one station's share of the hull (800 kg) on the stop's stiffness
-    # at 50 mm (2 k_b 0.05 = 2 MN/m).
+    # station's damper near the end of its travel). Assumed: 20 kN s/m, about 0.25 of
+    # critical (2 sqrt(2 MN/m * 800 kg) = 80 kN s/m) for one station's share of the
+    # hull on the stop's stiffness at 50 mm (2 k_b 0.05 = 2 MN/m): enough to stop a
+    # hull bouncing off it, not so much that it acts as a step at first touch.
     damping: float = 20.0e3
     # d_r [m]: depth of stop compression over which the damping ramps in. Assumed: 1 cm.
     damping_ramp: float = 0.01
