@@ -1,9 +1,7 @@
-"""eval.paper.runs: the steer-step runner is the physics' steer_step plus a verdict of
-the env's loss-of-control rule on every step."""
+"""eval.paper.runs: the physics' steer_step plus a verdict of the env's loss-of-control
+rule on every step."""
 
 from __future__ import annotations
-
-import dataclasses
 
 import numpy as np
 
@@ -12,17 +10,20 @@ from tracked_env.physics import VehicleParams
 from tracked_env.physics.manoeuvres import SteerStep, steer_step
 
 
-def test_same_histories_as_the_physics_steer_step():
-    """The runner copies steer_step's schedule to keep every step's outputs; the two
-    must not drift apart (bit for bit: the same kernel calls in the same order)."""
+def test_histories_are_the_recorded_states_and_outputs():
+    """steer_step keeps every sample's whole state and outputs (what the runner judges
+    loss of control on); its named histories are read from that record."""
+    from tracked_env.physics import layout as L
+
     cases = [SteerStep(3.61, gear=3, mu=0.84), SteerStep(2.0, gear=3, mu=0.17, steer=-1)]
-    params = VehicleParams()
-    ours = steer_steps(cases, 3.0, 0.05, params).res
-    theirs = steer_step(cases, STEER_ON, 3.0, 0.05, params)
-    for field in dataclasses.fields(theirs):
-        np.testing.assert_array_equal(
-            getattr(ours, field.name), getattr(theirs, field.name), err_msg=field.name
-        )
+    res = steer_steps(cases, 3.0, 0.05, VehicleParams()).res
+    assert res.states.shape == (2, 60, L.NX) and res.outputs.shape == (2, 60, L.NOUT)
+    np.testing.assert_array_equal(res.yaw_rate, res.states[..., L.R])
+    np.testing.assert_array_equal(res.roll, res.states[..., L.PHI])
+    np.testing.assert_array_equal(res.side_slip, res.outputs[..., L.SIDE_SLIP])
+    np.testing.assert_array_equal(res.final_state, res.states[:, -1])
+    again = steer_step(cases, STEER_ON, 3.0, 0.05, VehicleParams())
+    np.testing.assert_array_equal(again.states, res.states)  # deterministic
 
 
 def test_loss_of_control_is_the_envs():
