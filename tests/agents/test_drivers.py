@@ -1,0 +1,106 @@
+"""The drivers behind SB3's predict: shapes, single and batched, bad specs; each
+classical driver finishes an easy course every time; an over-confident driver on ice
+loses control more often than a cautious one; the reward ranks finishing above
+stopping."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import tracked_env  # noqa: F401
+from agents import evaluate, load_driver
+
+TRACKS, GEAR = "CVRT-Corner-v0", "CVRT-CornerGear-v0"
+#: dry road, wide corner, a moderate pace: a competent driver never loses control here
+EASY = {"friction": 0.8, "corner_radius": (30.0, 40.0), "target_speed": 6.0}
+
+
+@pytest.mark.parametrize(
+    "spec,env_id", [("path", TRACKS), ("gear", GEAR), ("random", TRACKS), ("random", GEAR)]
+)
+def test_predict_single_and_batched(spec, env_id):
+    env = gym.make(env_id)
+    obs, _ = env.reset(seed=1)
+    drv = load_driver(spec, env)
+    a, state = drv.predict(obs)
+    assert state is None and env.action_space.contains(np.asarray(a, env.action_space.dtype))
+    batch = np.stack([obs] * 5)
+    b, _ = drv.predict(batch, episode_start=np.ones(5, bool), deterministic=True)
+    assert b.shape == (5, *env.action_space.shape)
+    if spec != "random":  # deterministic drivers: a batch row is the single answer
+        np.testing.assert_array_equal(b[0], a)
+    with pytest.raises(ValueError, match="shape"):
+        drv.predict(obs[:-1])
+
+
+def test_random_driver_is_seeded_from_the_env():
+    runs = []
+    for _ in range(2):
+        env = gym.make(TRACKS)
+        env.reset(seed=5)
+        runs.append(load_driver("random", env).predict(np.zeros((3, 20), np.float32))[0])
+    np.testing.assert_array_equal(*runs)
+
+
+@pytest.mark.parametrize(
+    "spec,env_id,word",
+    [
+        ("path", GEAR, "CVRT-Corner-v0"),
+        ("gear", TRACKS, "CVRT-CornerGear-v0"),
+        ("path:assumed_friction=abc", TRACKS, "must be a number"),
+        ("path:grip=0.3", TRACKS, "grip"),
+        ("gear:engage=0", GEAR, "engage"),
+        ("ppo:/nonexistent/model", TRACKS, "no model"),
+    ],
+)
+def test_bad_driver_specs_raise(spec, env_id, word):
+    with pytest.raises(ValueError, match=word):
+        load_driver(spec, gym.make(env_id))
+
+
+@pytest.mark.parametrize("spec,env_id", [("path", TRACKS), ("gear", GEAR)])
+def test_classical_drivers_finish_an_easy_course_every_time(spec, env_id):
+    r = evaluate(spec, env_id, 20, seed=0, env_kwargs=EASY)
+    assert r["successes"] == 20 and r["losses_of_control"] == 0, r
+    assert r["mean_speed"] > 0.85 * EASY["target_speed"]  # at the pace, not crawling
+
+
+def test_an_over_confident_driver_on_ice_loses_control_more_often():
+    ice = {"friction": (0.12, 0.2), "corner_radius": (10.0, 25.0), "target_speed": 9.0}
+    bold = evaluate("path:assumed_friction=0.9", TRACKS, 40, seed=0, env_kwargs=ice)
+    careful = evaluate("path:assumed_friction=0.12", TRACKS, 40, seed=0, env_kwargs=ice)
+    assert bold["loc_ci"][0] > careful["loc_ci"][1], (bold, careful)
+    assert careful["mean_speed"] < bold["mean_speed"]  # caution costs pace
+
+
+def test_stopping_scores_less_than_finishing():
+    """The same episode three ways: the path driver finishing, standing still until the
+    time limit, and a loss of control: finish > stop, and a crash is worst."""
+    returns = {}
+    for name in ("finish", "stop", "crash"):
+        env = gym.make(TRACKS, friction=0.8, corner_radius=30.0, target_speed=8.0)
+        obs, _ = env.reset(seed=3)
+        drv = load_driver("path", env)
+        total, done = 0.0, False
+        while not done:
+            if name == "finish":
+                a, _ = drv.predict(obs)
+            elif name == "stop":
+                a = np.zeros(2, np.float32)
+            else:  # full opposite belts: spins out
+                a = np.array([1.0, -1.0], np.float32)
+            obs, r, term, trunc, info = env.step(a)
+            total += r
+            done = term or trunc
+        returns[name] = total
+        if name == "finish":
+            assert info["is_success"]
+        if name == "crash":
+            assert info["loss_of_control"] is not None
+    # finishing near the pace scores about the finish bonus; standing still loses every
+    # second of the 60 s limit; a crash costs the 60 penalty plus the time lost before it
+    assert returns["finish"] > 0 > returns["stop"] > returns["crash"], returns
+    # stopping: the vehicle rolls on for a few metres while the belts slow (1 s lag)
+    assert -60.0 < returns["stop"] < -55.0
