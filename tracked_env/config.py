@@ -371,18 +371,11 @@ SETTINGS: tuple[Setting, ...] = (
     ),
     # reward
     Setting(
-        "reward_pace",
-        "reward",
-        "pace",
-        Number(0.0, 1e6),
-        "penalty per second lost against the demanded pace",
-    ),
-    Setting(
         "reward_progress",
         "reward",
         "progress",
         Number(0.0, 1e6),
-        "reward per metre of progress along the centreline",
+        "reward per second of progress at the pace, min(ds, v_t dt) / v_t",
     ),
     Setting(
         "reward_lateral",
@@ -404,6 +397,13 @@ SETTINGS: tuple[Setting, ...] = (
         "finish",
         Number(0.0, 1e6),
         "one-off bonus for reaching the end in control",
+    ),
+    Setting(
+        "reward_late",
+        "reward",
+        "late",
+        Number(0.0, 1e6),
+        "penalty per second behind the pace at the finish",
     ),
     # top level
     Setting(
@@ -540,11 +540,11 @@ class RewardConfig:
     """Reward weights; each term is reported in ``info`` (the trade-off between them:
     :mod:`tracked_env.task.reward`)."""
 
-    pace: float = 1.0  # per second lost against the demanded pace
-    progress: float = 0.0  # per metre of progress along the centreline (shaping, off)
+    progress: float = 1.0  # per second of progress at the pace: min(ds, v_t dt) / v_t
     lateral: float = 0.5  # per second at the road edge: -w (e / half width)^2 dt
-    loss_of_control: float = 60.0  # one-off penalty: more than any slowness costs
-    finish: float = 10.0  # one-off bonus for reaching the end in control
+    loss_of_control: float = 20.0  # one-off penalty (and the finish is forfeit)
+    finish: float = 30.0  # one-off bonus for reaching the end in control
+    late: float = 0.5  # per second behind the pace at the finish (60 s late < finish)
 
     def __post_init__(self) -> None:
         _check_fields(self, "reward")

@@ -77,7 +77,7 @@ def test_an_over_confident_driver_on_ice_loses_control_more_often():
 
 def test_stopping_scores_less_than_finishing():
     """The same episode three ways: the path driver finishing, standing still until the
-    time limit, and a loss of control: finish > stop, and a crash is worst."""
+    time limit, and a loss of control: finish > stop > crash."""
     returns = {}
     for name in ("finish", "stop", "crash"):
         env = gym.make(TRACKS, friction=0.8, corner_radius=30.0, target_speed=8.0)
@@ -99,8 +99,7 @@ def test_stopping_scores_less_than_finishing():
             assert info["is_success"]
         if name == "crash":
             assert info["loss_of_control"] is not None
-    # finishing near the pace scores about the finish bonus; standing still loses every
-    # second of the 60 s limit; a crash costs the 60 penalty plus the time lost before it
-    assert returns["finish"] > 0 > returns["stop"] > returns["crash"], returns
-    # stopping: the vehicle rolls on for a few metres while the belts slow (1 s lag)
-    assert -60.0 < returns["stop"] < -55.0
+    # finishing near the pace: the course's pace-seconds plus the 30 finish bonus less a
+    # little lateness; stopping keeps only the progress made while the belts slowed (a
+    # few metres: about a second of the pace); a crash forfeits the finish and costs 20
+    assert returns["finish"] > 30.0 > 2.0 > returns["stop"] > 0.0 > returns["crash"], returns

@@ -114,46 +114,49 @@ def test_track_course_on_the_straight_the_arc_and_open_ground():
 
 
 def test_reward_terms_by_hand():
-    """w_p 0.1/m x 2 m gained; -0.5 (e/half width)^2 dt at e = half width, dt 0.1 s;
-    -10 on the first loss; +10 on the finish; the pace term -w_t (1 - min(ds, v_t dt) /
-    (v_t dt)) dt with w_t 1/s: 2 m gained at 20 m/s (2 m a step) costs nothing, standing
-    still costs the whole 0.1 s; the reward is their sum."""
-    cfg = make_config("tracks", reward_progress=0.1, reward_loss_of_control=10.0)
+    """Progress in seconds of the pace, min(ds, v_t dt) / v_t with w_p 1: 2 m gained at
+    20 m/s is 0.1 s, nothing gained is 0, 3 m at 10 m/s (1 m a step asked) is capped at
+    0.1 s; -0.5 (e/half width)^2 dt at e = half width, dt 0.1 s; -20 on the first loss;
+    +30 on the finish, less 0.5 per second late (4 s late: -2; late is charged only on
+    the finish step); the reward is their sum."""
     t = reward_terms(
-        progress_gain=np.array([2.0, 0.0, 0.0]),
+        progress_gain=np.array([2.0, 0.0, 3.0]),
         target_speed=np.array([20.0, 5.0, 10.0]),
         lateral_error=np.array([0.0, -3.5, 1.75]),
         first_loss=np.array([False, True, False]),
         finished=np.array([False, False, True]),
-        cfg=cfg,
+        late_s=np.array([7.0, 7.0, 4.0]),
+        cfg=CFG,
     )
-    np.testing.assert_allclose(t.pace, [0.0, -0.1, -0.1], rtol=1e-15)
-    np.testing.assert_allclose(t.progress, [0.2, 0.0, 0.0], rtol=1e-15)
+    np.testing.assert_allclose(t.progress, [0.1, 0.0, 0.1], rtol=1e-15)
     np.testing.assert_allclose(t.lateral, [0.0, -0.05, -0.0125], rtol=1e-15)
-    np.testing.assert_array_equal(t.loss_of_control, [0.0, -10.0, 0.0])
-    np.testing.assert_array_equal(t.finish, [0.0, 0.0, 10.0])
-    np.testing.assert_allclose(t.total(), [0.2, -10.15, 9.8875], rtol=1e-15)
+    np.testing.assert_array_equal(t.loss_of_control, [0.0, -20.0, 0.0])
+    np.testing.assert_array_equal(t.finish, [0.0, 0.0, 30.0])
+    np.testing.assert_array_equal(t.late, [0.0, 0.0, -2.0])
+    np.testing.assert_allclose(t.total(), [0.1, -20.05, 28.0875], rtol=1e-15)
     assert set(t.as_info()) == {
-        "reward_pace",
         "reward_progress",
         "reward_lateral",
         "reward_loss_of_control",
         "reward_finish",
+        "reward_late",
     }
     open_cfg = make_config("tracks", course="open", reward_lateral=3.0)
-    zero = np.zeros(1, dtype=bool)
-    one = np.ones(1)
-    assert reward_terms(one, one, np.array([9.0]), zero, zero, open_cfg).lateral[0] == 0.0
+    zero, one = np.zeros(1, dtype=bool), np.ones(1)
+    assert reward_terms(one, one, np.array([9.0]), zero, zero, one, open_cfg).lateral[0] == 0.0
 
 
-def test_the_pace_term_rewards_no_speeding_and_punishes_reversing():
-    """At 1.5x the pace the term is 0 (speeding earns nothing); at half the pace half the
-    step is lost (-0.05); reversing at the pace loses twice the step (-0.2)."""
+def test_progress_is_capped_at_the_pace_and_reversing_loses_it():
+    """At 1.5x the pace a step earns the pace's 0.1 s (speeding earns nothing more); at
+    half the pace 0.05 s; reversing at the pace loses 0.1 s; early finishes are not
+    paid for (late_s < 0 charges nothing)."""
     cfg = make_config("tracks")
     v, dt = 8.0, cfg.control_dt
     gain = np.array([1.5, 0.5, -1.0]) * v * dt
-    t = reward_terms(gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), np.zeros(3, bool), cfg)
-    np.testing.assert_allclose(t.pace, [0.0, -0.05, -0.2], rtol=1e-12)
+    done = np.array([True, False, False])
+    t = reward_terms(gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), done, -np.ones(3), cfg)
+    np.testing.assert_allclose(t.progress, [0.1, 0.05, -0.1], rtol=1e-12)
+    np.testing.assert_array_equal(t.late, [0.0, 0.0, 0.0])
 
 
 # ---------------------------------------------------------------- outcome

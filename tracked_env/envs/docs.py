@@ -53,15 +53,15 @@ reads the road. `CVRT-Corner-v0`:
 ## Rewards
 
 Per step (`tracked_env.task.reward.reward_terms`; default weights, each a kwarg):
-`reward_pace` (-{_RW.pace:g} per second lost against the demanded pace
-`target_speed`: zero at or above it), `reward_progress` ({_RW.progress:g} per metre along
-the centreline, optional shaping), `reward_lateral` (-{_RW.lateral:g} (e / half width)^2
+`reward_progress` ({_RW.progress:g} per second of progress at the demanded pace
+`target_speed`: `min(ds, v_t dt) / v_t`), `reward_lateral` (-{_RW.lateral:g} (e / half width)^2
 per second), `reward_loss_of_control`
 (-{_RW.loss_of_control:g}, on the episode's first loss of control), `reward_finish`
-(+{_RW.finish:g} on reaching the end without any loss of control). The reward is their
-sum; each term is in `info`. So keeping the pace where it is safe pays more than
-crawling, standing still (-60 by the time limit) is worse than finishing at any pace,
-and a loss of control is worse than any finish.
+(+{_RW.finish:g} on reaching the end without any loss of control), `reward_late`
+(-{_RW.late:g} per second behind the pace, at that finish). The reward is their sum;
+each term is in `info`. No cost per step: keeping the pace where it is safe pays more
+than crawling, finishing at any pace within the time limit beats stopping, and a loss
+of control (the penalty and the forfeit finish) costs more than any slowness.
 
 ## Episode end
 

@@ -98,12 +98,14 @@ class CornerTask:
             self.batch.states, out, where.lateral_error, cfg.events, self.half_width
         )
         end = judge_step(loc, ep.had_loss, where.progress, ep.courses, cfg)
+        late = self.batch.sim_time - C.course_length(ep.courses) / ep.target_speed
         terms = reward_terms(
             where.progress - ep.progress,
             ep.target_speed,
             where.lateral_error,
             end.first_loss,
             end.is_success,
+            late,
             cfg,
         )
         self.state = ep._replace(

@@ -1,25 +1,27 @@
 """What a step is worth: the reward's terms, each reported in ``info``.
 
 Per control step of ``dt`` seconds (weights from :class:`~tracked_env.config.RewardConfig`),
-with ``ds`` the metres gained along the centreline and ``v_t`` the demanded pace:
+with ``ds`` the metres gained along the centreline, ``v_t`` the demanded pace and ``L``
+the course length:
 
-- ``reward_pace`` = ``-w_t * (1 - min(ds, v_t dt) / (v_t dt)) * dt``: the time lost
-  against the pace, per second: zero at or above the pace, ``-w_t dt`` standing
-  still, more going backwards. Going faster than the pace earns nothing;
-- ``reward_progress`` = ``w_p * ds``: optional shaping per metre (default 0);
+- ``reward_progress`` = ``w_p * min(ds, v_t dt) / v_t``: progress in seconds of the
+  pace (a whole course is worth ``w_p L / v_t`` however fast it is driven; metres
+  beyond the pace earn nothing, reversing loses what it undoes);
 - ``reward_lateral`` = ``-w_l * (e / half width)^2 * dt``: off-centre, per second
   (zero on open ground, which has no centreline);
 - ``reward_loss_of_control`` = ``-w_c`` on the episode's first loss of control only;
-- ``reward_finish`` = ``+w_f`` on reaching the end without ever losing control.
+- ``reward_finish`` = ``+w_f`` on reaching the end without ever losing control;
+- ``reward_late`` = ``-w_late * max(0, t - L / v_t)`` on that same step: every second
+  behind the pace at the finish.
 
-The reward is their sum, in that order. The trade-off, with the defaults (w_t 1/s,
-w_c 60, w_f 10) and the 60 s time limit: an episode at the pace scores about
-``w_f``; every second lost to the pace costs 1, so a corner taken slower costs
-time; standing still until the time limit scores -60, less than finishing at any
-pace within the limit (at least ``w_f - 60 + L / v_t``, L the course length); a loss
-of control scores at most ``-w_c = -60`` plus the time lost before it, less than any
-finish. So crawling never beats keeping the pace where it is safe, stopping never
-beats finishing, and a loss of control costs more than any slowness.
+The reward is their sum, in that order. There is no cost per step of living, so
+ending an episode early is never a way out. The trade-off, with the defaults (w_p 1,
+w_f 30, w_late 0.5/s, w_c 20) and the 60 s time limit: finishing at the pace scores
+``L / v_t + 30``; every second behind it costs 0.5, so a corner taken slower costs
+time; finishing even at the time limit scores at least ``L / v_t + 30 - 30``, more than
+stopping short of the end (at most ``L / v_t``), so stopping is never better than
+finishing; a loss of control forfeits the finish and costs 20 more, worse than any
+slowness and worse than stopping.
 """
 
 from __future__ import annotations
@@ -32,22 +34,22 @@ from ..config import EnvConfig
 
 #: The ``info`` names of the terms, in the order they are summed.
 REWARD_TERMS = (
-    "reward_pace",
     "reward_progress",
     "reward_lateral",
     "reward_loss_of_control",
     "reward_finish",
+    "reward_late",
 )
 
 
 class RewardTerms(NamedTuple):
     """One step's reward terms, each (N,)."""
 
-    pace: np.ndarray
     progress: np.ndarray
     lateral: np.ndarray
     loss_of_control: np.ndarray
     finish: np.ndarray
+    late: np.ndarray
 
     @classmethod
     def zeros(cls, n: int) -> RewardTerms:
@@ -68,6 +70,7 @@ def reward_terms(
     lateral_error: np.ndarray,
     first_loss: np.ndarray,
     finished: np.ndarray,
+    late_s: np.ndarray,
     cfg: EnvConfig,
 ) -> RewardTerms:
     """The step's reward terms of every vehicle.
@@ -78,6 +81,8 @@ def reward_terms(
         lateral_error: (N,) [m] distance left of the centreline after the step.
         first_loss: (N,) bool: the episode's first loss of control happened this step.
         finished: (N,) bool: reached the end this step, never out of control.
+        late_s: (N,) [s] time behind the pace: elapsed time less ``L / v_t`` (charged
+            only where ``finished``).
         cfg: the weights (``cfg.reward``), the road width and ``control_dt``.
     """
     rw = cfg.reward
@@ -86,13 +91,11 @@ def reward_terms(
     else:
         half_w = 0.5 * cfg.course.road_width
         lateral = -rw.lateral * (lateral_error / half_w) ** 2 * cfg.control_dt
-    dt = cfg.control_dt
-    at_pace = target_speed * dt  # [m] the progress the pace asks for in a step
-    pace = -rw.pace * (1.0 - np.minimum(progress_gain, at_pace) / at_pace) * dt
+    at_pace = target_speed * cfg.control_dt  # [m] the progress the pace asks for in a step
     return RewardTerms(
-        pace=pace,
-        progress=rw.progress * progress_gain,
+        progress=rw.progress * np.minimum(progress_gain, at_pace) / target_speed,
         lateral=lateral,
         loss_of_control=-rw.loss_of_control * first_loss,
         finish=rw.finish * finished,
+        late=-rw.late * np.maximum(late_s, 0.0) * finished,
     )
