@@ -39,11 +39,23 @@ class PPODriver(Driver):
 
         model_path, norm_path = model_files(path)
         self.path = str(path)
-        self.model = PPO.load(model_path, device="cpu")
+        # the schedules are not needed to act (and may be classes of train.config_io)
+        fixed = {"learning_rate": 0.0, "lr_schedule": lambda _: 0.0, "clip_range": lambda _: 0.0}
+        self.model = PPO.load(model_path, device="cpu", custom_objects=fixed)
         self.normaliser = None
         if norm_path is not None:
             with open(norm_path, "rb") as f:
                 self.normaliser = pickle.load(f)  # a VecNormalize without its venv
+        self.offset = None  # the pace-residual action map, if the run trained with it
+        cfg_file = model_path.with_name("config.yml")
+        if cfg_file.is_file():
+            import yaml
+
+            from .pace_action import WRAPPER
+
+            hp = (yaml.safe_load(cfg_file.read_text()) or {}).get("hyperparams") or {}
+            if hp.get("env_wrapper") == WRAPPER:
+                self.offset = WRAPPER
         want = self.model.observation_space.shape
         if want != (len(self.obs.names),):
             raise ValueError(
@@ -52,10 +64,15 @@ class PPODriver(Driver):
             )
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
-        obs = np.asarray(observation, dtype=np.float32)
-        if self.normaliser is not None:
-            obs = self.normaliser.normalize_obs(obs)
-        return self.model.predict(obs, state, episode_start, deterministic)
+        raw = np.asarray(observation, dtype=np.float32)
+        obs = raw if self.normaliser is None else self.normaliser.normalize_obs(raw)
+        action, state = self.model.predict(obs, state, episode_start, deterministic)
+        if self.offset is not None:
+            from .pace_action import apply, pace_offset
+
+            offset = pace_offset(raw, self.obs, self.cfg.max_track_speed)
+            action = apply(action, offset if raw.ndim == 2 else offset[0])
+        return action, state
 
     def __repr__(self) -> str:
         return f"ppo:{self.path}"

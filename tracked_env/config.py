@@ -371,6 +371,13 @@ SETTINGS: tuple[Setting, ...] = (
     ),
     # reward
     Setting(
+        "reward_pace",
+        "reward",
+        "pace",
+        Number(0.0, 1e6),
+        "penalty per second lost against the pace (a dense form of reward_late)",
+    ),
+    Setting(
         "reward_progress",
         "reward",
         "progress",
@@ -540,6 +547,7 @@ class RewardConfig:
     """Reward weights; each term is reported in ``info`` (the trade-off between them:
     :mod:`tracked_env.task.reward`)."""
 
+    pace: float = 0.0  # per second lost against the pace: -(1 - min(ds, v_t dt)/(v_t dt)) dt
     progress: float = 1.0  # per second of progress at the pace: min(ds, v_t dt) / v_t
     lateral: float = 0.5  # per second at the road edge: -w (e / half width)^2 dt
     loss_of_control: float = 20.0  # one-off penalty (and the finish is forfeit)

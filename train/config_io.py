@@ -28,7 +28,7 @@ from typing import Any
 import yaml
 
 #: The zoo's keys that are not PPO arguments.
-ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize")
+ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "env_wrapper")
 #: PPO arguments a hyperparameter file may set (the rest are the run's, not the file's).
 NOT_HYPERPARAMS = (
     "self",

@@ -115,6 +115,13 @@ def make_env(s: dict[str, Any], start: int):
     venv = make_vec_env(
         s["env_id"], s["n_envs"], seed=s["seed"] + start, monitor=False, **s["env_kwargs"]
     )
+    wrapper = s["hyperparams"].get("env_wrapper")
+    if wrapper is not None:  # the policy's action parametrisation (agents.pace_action)
+        from agents.pace_action import WRAPPER, VecPaceResidual
+
+        if wrapper != WRAPPER:
+            raise ValueError(f"env_wrapper {wrapper!r} is not supported; only {WRAPPER!r}")
+        venv = VecPaceResidual(venv)
     venv = VecMonitor(
         venv,
         filename=str(s["out"] / f"train_{start}"),

@@ -134,7 +134,9 @@ def test_reward_terms_by_hand():
     np.testing.assert_array_equal(t.finish, [0.0, 0.0, 30.0])
     np.testing.assert_array_equal(t.late, [0.0, 0.0, -2.0])
     np.testing.assert_allclose(t.total(), [0.1, -20.05, 28.0875], rtol=1e-15)
+    np.testing.assert_array_equal(t.pace, [0.0, 0.0, 0.0])  # off by default
     assert set(t.as_info()) == {
+        "reward_pace",
         "reward_progress",
         "reward_lateral",
         "reward_loss_of_control",
@@ -157,6 +159,10 @@ def test_progress_is_capped_at_the_pace_and_reversing_loses_it():
     t = reward_terms(gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), done, -np.ones(3), cfg)
     np.testing.assert_allclose(t.progress, [0.1, 0.05, -0.1], rtol=1e-12)
     np.testing.assert_array_equal(t.late, [0.0, 0.0, 0.0])
+    # the dense form: w_t 1/s loses nothing at the pace, half of dt at half, 2 dt reversing
+    paced = make_config("tracks", reward_pace=1.0)
+    t = reward_terms(gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), done, -np.ones(3), paced)
+    np.testing.assert_allclose(t.pace, [0.0, -0.05, -0.2], rtol=1e-12)
 
 
 # ---------------------------------------------------------------- outcome

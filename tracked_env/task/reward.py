@@ -4,6 +4,8 @@ Per control step of ``dt`` seconds (weights from :class:`~tracked_env.config.Rew
 with ``ds`` the metres gained along the centreline, ``v_t`` the demanded pace and ``L``
 the course length:
 
+- ``reward_pace`` = ``-w_t * (1 - min(ds, v_t dt) / (v_t dt)) * dt``: the time lost
+  against the pace, per second (zero at or above it, ``-w_t dt`` standing still);
 - ``reward_progress`` = ``w_p * min(ds, v_t dt) / v_t``: progress in seconds of the
   pace (a whole course is worth ``w_p L / v_t`` however fast it is driven; metres
   beyond the pace earn nothing, reversing loses what it undoes);
@@ -34,6 +36,7 @@ from ..config import EnvConfig
 
 #: The ``info`` names of the terms, in the order they are summed.
 REWARD_TERMS = (
+    "reward_pace",
     "reward_progress",
     "reward_lateral",
     "reward_loss_of_control",
@@ -45,6 +48,7 @@ REWARD_TERMS = (
 class RewardTerms(NamedTuple):
     """One step's reward terms, each (N,)."""
 
+    pace: np.ndarray
     progress: np.ndarray
     lateral: np.ndarray
     loss_of_control: np.ndarray
@@ -92,7 +96,9 @@ def reward_terms(
         half_w = 0.5 * cfg.course.road_width
         lateral = -rw.lateral * (lateral_error / half_w) ** 2 * cfg.control_dt
     at_pace = target_speed * cfg.control_dt  # [m] the progress the pace asks for in a step
+    kept = np.minimum(progress_gain, at_pace) / at_pace  # share of the pace kept, <= 1
     return RewardTerms(
+        pace=-rw.pace * (1.0 - kept) * cfg.control_dt,
         progress=rw.progress * np.minimum(progress_gain, at_pace) / target_speed,
         lateral=lateral,
         loss_of_control=-rw.loss_of_control * first_loss,

@@ -8,6 +8,9 @@
 # rollouts of one env, minibatches of 64, 10 epochs) spend most of the wall time in
 # the update.
 CVRT-Corner-v0:
+  # the policy's belt speeds are relative to the demanded pace (agents.pace_action):
+  # an untrained policy drives straight at the pace instead of braking to a stop
+  env_wrapper: agents.pace_action.PaceResidual
   n_envs: 64
   n_timesteps: !!float 2e6
   policy: MlpPolicy
@@ -22,7 +25,7 @@ CVRT-Corner-v0:
   clip_range: 0.2
   max_grad_norm: 0.5
   vf_coef: 0.5
-  policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh, log_std_init=-0.5)"
+  policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh, log_std_init=-2.0)"
 
 CVRT-CornerGear-v0:
   n_envs: 64
