@@ -5,10 +5,14 @@
 SB3's conventions hold: same-step autoreset, ``infos[i]["terminal_observation"]``,
 ``infos[i]["TimeLimit.truncated"]``, the reset info in ``reset_infos``; seeds from
 ``seed()`` and options from ``set_options()`` are used at the next ``reset()`` only.
+``metadata`` gives the env's ``render_fps`` (1 / control_dt) and its one render mode,
+``rgb_array``, so ``VecVideoRecorder`` writes videos at the env's own pace.
 """
 
 from __future__ import annotations
 
+import os
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import gymnasium as gym
@@ -31,6 +35,12 @@ class CornerSB3VecEnv(VecEnv):
         self.venv = venv
         super().__init__(venv.num_envs, venv.single_observation_space, venv.single_action_space)
         self.render_mode = venv.render_mode
+        # SB3's base advertises "human" beside "rgb_array" (through OpenCV) and no frame
+        # rate, so its VecVideoRecorder would write 30 fps: give the native env's own.
+        self.metadata = {
+            "render_modes": list(venv.metadata["render_modes"]),
+            "render_fps": venv.metadata["render_fps"],
+        }
         self._actions: np.ndarray | None = None
 
     def reset(self):
@@ -96,20 +106,75 @@ class CornerSB3VecEnv(VecEnv):
         return [False for _ in self._get_indices(indices)]
 
 
+#: Recorded by ``VecMonitor`` in every episode's entry (and monitor.csv column).
+MONITOR_INFO_KEYWORDS = ("is_success", "loss_of_control")
+
+
+def _refuse(name: str, value: Any, why: str) -> None:
+    if value:  # None or empty: SB3's own default, nothing asked
+        raise ValueError(f"make_vec_env: {name}={value!r} is not supported: {why}")
+
+
 def make_vec_env(
     env_id: str,
     n_envs: int = 1,
     seed: int | None = None,
+    start_index: int = 0,
+    monitor_dir: str | os.PathLike | None = None,
+    wrapper_class: Callable[[gym.Env], gym.Env] | None = None,
+    env_kwargs: Mapping[str, Any] | None = None,
+    vec_env_cls: type | None = None,
+    vec_env_kwargs: Mapping[str, Any] | None = None,
+    monitor_kwargs: Mapping[str, Any] | None = None,
+    wrapper_kwargs: Mapping[str, Any] | None = None,
+    *,
     monitor: bool = True,
-    **env_kwargs: Any,
+    **kwargs: Any,
 ) -> VecEnv:
     """An SB3 ``VecEnv`` of ``n_envs`` vehicles of ``env_id`` in one native batch.
 
-    ``seed``: env i is seeded with seed + i at the first reset. ``monitor``: wrap in
-    ``VecMonitor`` (episode return/length, ``is_success`` and ``loss_of_control``
-    recorded), as SB3's own ``make_vec_env`` does with ``Monitor``.
+    The arguments are those of SB3's ``stable_baselines3.common.env_util.make_vec_env``,
+    in its order, with its meaning where the native batch has one:
+
+    - ``seed``: env i is seeded with seed + i at the first reset (``VecEnv.seed``), and
+      the action space with seed + start_index, as SB3 does.
+    - ``start_index``: the rank of the first env. As in SB3 it does *not* move the reset
+      seeds (SB3 uses the rank only for the action-space seed and the monitor file
+      name): for episodes disjoint from another ``make_vec_env``, pass another ``seed``.
+    - ``env_kwargs``: the env's constructor kwargs as a dict, as SB3 takes them; the
+      same kwargs may also be given directly (``make_vec_env(id, 4, friction=0.3)``),
+      a name given both ways is a ``ValueError``.
+    - ``monitor_dir``: ``VecMonitor`` writes ``monitor_dir/monitor.csv`` (one file for
+      the batch, where SB3 writes one ``<rank>.monitor.csv`` per env; SB3's
+      ``load_results(monitor_dir)`` reads either).
+    - ``monitor_kwargs``: passed to ``VecMonitor``; ``info_keywords`` are recorded
+      beside :data:`MONITOR_INFO_KEYWORDS` (``is_success``, ``loss_of_control``), which
+      are always recorded.
+    - ``wrapper_class`` / ``wrapper_kwargs``, ``vec_env_cls`` / ``vec_env_kwargs``:
+      refused with a ``ValueError`` unless None or empty. The N vehicles are one
+      object, so there is no per-env ``gym.Env`` to wrap; and this is its own
+      ``VecEnv``, not a ``DummyVecEnv`` / ``SubprocVecEnv`` of env factories (for
+      those, use SB3's ``make_vec_env`` over ``gymnasium.make``, which works too).
+    - ``monitor`` (ours, keyword only): wrap in ``VecMonitor`` (default), as SB3 always
+      wraps each env in ``Monitor``; False for the bare adapter.
+
+    Unlike SB3's, the render mode stays None unless ``render_mode="rgb_array"`` is given.
     """
     import tracked_env  # noqa: F401  (registers the ids)
+
+    _refuse("wrapper_class", wrapper_class, "the native batch has no per-env gym.Env to wrap")
+    _refuse("wrapper_kwargs", wrapper_kwargs, "there is no wrapper_class to pass them to")
+    _refuse("vec_env_cls", vec_env_cls, "the native batch is its own VecEnv (CornerSB3VecEnv)")
+    _refuse("vec_env_kwargs", vec_env_kwargs, "there is no vec_env_cls to pass them to")
+    if not monitor and (monitor_dir is not None or monitor_kwargs):
+        raise ValueError(
+            "make_vec_env: monitor_dir / monitor_kwargs given with monitor=False; "
+            "drop them or keep the VecMonitor (monitor=True)"
+        )
+    both = sorted(set(env_kwargs or {}) & set(kwargs))
+    if both:
+        raise ValueError(f"make_vec_env: {both} given both in env_kwargs and as keywords")
+    env_kwargs = {**(env_kwargs or {}), **kwargs}
 
     venv = gym.make_vec(
         env_id, num_envs=n_envs, vectorization_mode="vector_entry_point", **env_kwargs
@@ -117,6 +182,26 @@ def make_vec_env(
     vec: VecEnv = CornerSB3VecEnv(venv.unwrapped if hasattr(venv, "unwrapped") else venv)
     if seed is not None:
         vec.seed(seed)
-    if monitor:
-        vec = VecMonitor(vec, info_keywords=("is_success", "loss_of_control"))
-    return vec
+        vec.action_space.seed(seed + start_index)  # SB3: the first env's, seed + rank
+    return _monitored(vec, monitor_dir, monitor_kwargs) if monitor else vec
+
+
+def _monitored(
+    vec: VecEnv, monitor_dir: str | os.PathLike | None, monitor_kwargs: Mapping[str, Any] | None
+) -> VecMonitor:
+    """``vec`` in a ``VecMonitor`` recording :data:`MONITOR_INFO_KEYWORDS` and any
+    ``info_keywords`` asked, writing ``monitor_dir/monitor.csv`` if a folder is given."""
+    kw = dict(monitor_kwargs or {})
+    extra = tuple(k for k in kw.pop("info_keywords", ()) if k not in MONITOR_INFO_KEYWORDS)
+    filename = kw.pop("filename", None)
+    if monitor_dir is not None:
+        if filename is not None:
+            raise ValueError(
+                "make_vec_env: monitor_dir and monitor_kwargs['filename'] both name the "
+                "monitor file; give one"
+            )
+        os.makedirs(monitor_dir, exist_ok=True)
+        filename = os.path.join(os.fspath(monitor_dir), "monitor.csv")
+    mon = VecMonitor(vec, filename=filename, info_keywords=MONITOR_INFO_KEYWORDS + extra, **kw)
+    mon.metadata = vec.metadata  # SB3's wrapper base would advertise "human" again
+    return mon

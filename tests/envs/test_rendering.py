@@ -166,3 +166,33 @@ def test_drawing_follows_the_vehicle_parameters():
     assert changed.any()
     rows, cols = np.nonzero(changed)  # only around the vehicle, at the frame's centre
     assert np.all(np.abs(rows - 300) < 40) and np.all(np.abs(cols - 300) < 40)
+
+
+def test_record_video_writes_an_mp4_at_the_env_pace(tmp_path):
+    """Gymnasium's RecordVideo works after the README's install (moviepy comes with the
+    ``dev`` extra through ``video``): one 20-step episode (time limit) becomes a 10 fps
+    mp4 of its 21 frames, reset's included."""
+    from gymnasium.wrappers import RecordVideo
+    from moviepy import VideoFileClip
+
+    steps = 20
+    env = RecordVideo(
+        gym.make(TRACKS_ID, render_mode="rgb_array", max_episode_steps=steps),
+        video_folder=str(tmp_path / "videos"),  # a new folder: no overwrite warning
+        episode_trigger=lambda episode: True,
+    )
+    env.reset(seed=0, options={"initial_speed": 4.0})
+    terminated = truncated = False
+    n = 0
+    while not (terminated or truncated):
+        _, _, terminated, truncated, _ = env.step(forward(TRACKS_ID))
+        n += 1
+    assert n == steps and truncated and not terminated  # the whole episode ran
+    env.close()  # writes the video
+    (video,) = (tmp_path / "videos").glob("*.mp4")
+    assert video.stat().st_size > 0
+    clip = VideoFileClip(str(video))
+    assert clip.fps == pytest.approx(10)
+    assert clip.duration == pytest.approx((steps + 1) / 10, abs=0.11)  # one frame's slack
+    assert clip.get_frame(1.0).shape == (600, 600, 3)
+    clip.close()
