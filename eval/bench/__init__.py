@@ -2,6 +2,7 @@
 
     python -m eval.bench physics [--quick] [--out PATH]
     python -m eval.bench env [--quick] [--out PATH]
+    python -m eval.bench train [--quick] [--timesteps N] [--threads N] [--out PATH]
 
 ``physics``: the kernel's speed through :meth:`VehicleBatch.step` (control interval
 0.1 s, the validated default substep) over a realistic manoeuvre: steer steps into
@@ -21,6 +22,11 @@ under random third-gear commands, no task work) and the vector env's cost over i
 the same run. Gymnasium's ``Pendulum-v1`` (and MuJoCo's ``HalfCheetah-v5`` when
 installed) are timed in the same run as reference points.
 
+``train``: PPO training steps per second (``model.learn``, warm-up rollout untimed)
+with the shipped hyperparameters (``train/hyperparams/ppo.yml``) on both envs, and
+SB3's default PPO on ``Pendulum-v1`` in the same run (:func:`train.bench.measure_all`);
+the target is 6,000 steps/s on ``CVRT-Corner-v0`` on 2 cores.
+
 A new benchmark is a function ``run(args) -> dict``, a ``render(dict) -> str`` and an
 entry in :data:`SUBCOMMANDS`; ``--out`` and ``--quick`` come with every subcommand.
 """
@@ -35,6 +41,7 @@ from typing import NamedTuple
 
 from .env import ENV_FULL, ENV_QUICK, VECTOR_SIZES, bench_env, render_env
 from .physics import BATCH_SIZES, FULL, QUICK, bench_physics, render_physics
+from .train import add_train_arguments, bench_train, render_train
 
 
 class Subcommand(NamedTuple):
@@ -95,6 +102,12 @@ SUBCOMMANDS: dict[str, Subcommand] = {
         "env steps per second: single, vector, SB3 adapter, Gymnasium references",
         *_sized(bench_env, VECTOR_SIZES, "vector env sizes", "steps", ENV_FULL, ENV_QUICK),
         render_env,
+    ),
+    "train": Subcommand(
+        "PPO training steps per second: shipped hyperparameters, SB3 on Pendulum-v1",
+        add_train_arguments,
+        bench_train,
+        render_train,
     ),
 }
 
