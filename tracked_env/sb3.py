@@ -35,6 +35,7 @@ class CornerSB3VecEnv(VecEnv):
         self.venv = venv
         super().__init__(venv.num_envs, venv.single_observation_space, venv.single_action_space)
         self.render_mode = venv.render_mode
+        self.spec = venv.spec  # VecMonitor names the env id in its file's header from it
         # SB3's base advertises "human" beside "rgb_array" (through OpenCV) and no frame
         # rate, so its VecVideoRecorder would write 30 fps: give the native env's own.
         self.metadata = {

@@ -99,7 +99,7 @@ def test_monitor_dir_and_monitor_kwargs_write_monitor_csv(tmp_path):
         vec.step(np.tile([0.5, 0.5], (n, 1)).astype(np.float32))
     vec.close()
     lines = (folder / "monitor.csv").read_text().splitlines()
-    assert json.loads(lines[0][1:])["env_id"]  # "#{...}" header, as SB3's Monitor writes
+    assert json.loads(lines[0][1:])["env_id"] == TRACKS_ID  # "#{...}", as SB3's Monitor
     rows = list(csv.DictReader(lines[1:]))
     assert list(rows[0]) == ["r", "l", "t", *MONITOR_INFO_KEYWORDS, "mean_speed"]
     assert len(rows) == n
