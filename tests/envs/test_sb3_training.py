@@ -1,9 +1,11 @@
 """Training with Stable-Baselines3 PPO through the native-batch adapter.
 
 The smoke test is real training (a few PPO updates, seconds on 2 cores); the second
-checks that PPO learns: after 60k steps (about 10 s on 2 cores) its mean return beats a
-random policy's on the same seeded episodes by a wide margin (measured: +13.9 against
--9.5; random driving always loses control, the trained policy mostly finishes).
+checks that PPO learns: after 60k steps (about 15 s on 2 cores) with the pace-relative
+action the shipped models use (agents.pace_action), its mean return on the same
+seeded episodes beats both a random driver's and its own untrained policy's by a wide
+margin (measured: +31.9 against -15.5 untrained; random driving nearly always loses
+control, -20 and a few seconds of progress; a finish is worth 60 less lateness).
 """
 
 from __future__ import annotations
@@ -49,13 +51,21 @@ def _mean_return(venv, policy, episodes: int) -> float:
     return float(np.mean(returns[:episodes]))
 
 
-def test_ppo_beats_a_random_policy():
-    venv = make_vec_env(TRACKS_ID, n_envs=16, seed=1, monitor=False)
-    model = PPO("MlpPolicy", venv, n_steps=128, batch_size=512, seed=1, device="cpu")
+def test_ppo_learns_to_beat_random_and_its_untrained_self():
+    from agents.pace_action import VecPaceResidual
+
+    venv = VecPaceResidual(make_vec_env(TRACKS_ID, n_envs=16, seed=1, monitor=False))
+    kwargs = {"log_std_init": -2.0}  # as train/hyperparams/ppo.yml
+    model = PPO(
+        "MlpPolicy", venv, n_steps=128, batch_size=512, seed=1, device="cpu", policy_kwargs=kwargs
+    )
+    venv.seed(123)
+    untrained = _mean_return(venv, lambda o: model.predict(o, deterministic=True)[0], 64)
     model.learn(total_timesteps=60_000)
     rng = np.random.default_rng(0)
     venv.seed(123)
     random_return = _mean_return(venv, lambda o: rng.uniform(-1, 1, (16, 2)), 64)
     venv.seed(123)
     ppo_return = _mean_return(venv, lambda o: model.predict(o, deterministic=True)[0], 64)
-    assert ppo_return > random_return + 10.0
+    assert ppo_return > random_return + 20.0, (ppo_return, random_return)
+    assert ppo_return > untrained + 20.0, (ppo_return, untrained)
