@@ -19,6 +19,7 @@ from gymnasium.vector import AutoresetMode
 
 from tracked_env.events import LOC_KINDS
 
+from .random_driver import RandomDriver
 from .stats import wilson_interval
 
 
@@ -35,6 +36,15 @@ class EpisodeOutcome:
     peak_roll: float  # [rad]
 
 
+class _SlotView:
+    """What a driver is built from, for one slot of a vector env: the env's config and
+    the slot's own generator, as a single env that has just been reset offers them."""
+
+    def __init__(self, cfg, rng: np.random.Generator):
+        self.cfg = cfg
+        self.np_random = rng
+
+
 def run_jobs(
     driver_spec,
     env_id: str,
@@ -48,7 +58,18 @@ def run_jobs(
 
     The native vector env runs ``slots`` episodes at once with autoreset disabled: a
     slot whose episode ends is reset with the next job's own seed and options, so
-    each outcome depends on its job alone, never on the batch or the order.
+    each outcome depends on its job alone, never on the batch or the order. Each
+    outcome equals the episode a user runs by hand::
+
+        env = gymnasium.make(env_id, **env_kwargs)
+        obs, info = env.reset(seed=seed, options=options)
+        driver = load_driver(driver_spec, env.unwrapped)  # after the reset
+        # step with driver.predict(obs, deterministic=True) until terminated or truncated
+
+    The path, gear and PPO drivers keep no state, so one instance serves every slot. A
+    random driver does (its generator): it is built afresh for each episode, from the
+    slot's generator just after the reset, exactly as in that loop, so its actions
+    too depend on the episode alone.
     """
     from . import load_driver
 
@@ -64,68 +85,89 @@ def run_jobs(
     )
     env = venv.unwrapped if hasattr(venv, "unwrapped") else venv
     driver = driver_spec if hasattr(driver_spec, "predict") else load_driver(driver_spec, env)
+    per_episode = isinstance(driver, RandomDriver)
+    slot_drivers: list = [None] * n
+    actions = np.zeros((n, *env.single_action_space.shape), env.single_action_space.dtype)
     outcomes: list[EpisodeOutcome | None] = [None] * len(jobs)
     job = np.full(n, -1)  # the job each slot runs, -1: idle
+    live = np.zeros(n, dtype=bool)  # job >= 0
+    lost = np.zeros(n, dtype=bool)  # the slot's episode has lost control
     first_loss = np.full(n, None, dtype=object)
     peak_beta = np.zeros(n)
     peak_roll = np.zeros(n)
     next_job = 0
 
-    def start(mask: np.ndarray, obs_info=None):
+    def start(mask: np.ndarray):
+        """Give the slots of ``mask`` the next jobs (or leave them idle); reset them."""
         nonlocal next_job
         idx = np.flatnonzero(mask)
+        take = idx[: max(0, len(jobs) - next_job)]
+        job[idx] = -1
+        live[idx] = False
+        if take.size == 0:
+            return None
         seeds: list[int | None] = [None] * n
         options: list[dict | None] = [None] * n
+        for i in take:
+            job[i] = next_job
+            seeds[i], options[i] = jobs[next_job]
+            next_job += 1
         use = np.zeros(n, dtype=bool)
-        for i in idx:
-            if next_job < len(jobs):
-                job[i] = next_job
-                seeds[i], options[i] = jobs[next_job]
-                use[i] = True
-                next_job += 1
-            else:
-                job[i] = -1
-        if not use.any():
-            return obs_info
+        use[take] = True
+        live[take] = True
         obs, info = env.reset_each(seeds, options, mask=use)
+        lost[use] = False
         first_loss[use] = None
         peak_beta[use] = np.abs(info["side_slip"][use])
         peak_roll[use] = np.abs(info["roll"][use])
-        return obs, info
+        if per_episode:
+            for i in take:
+                slot_drivers[i] = RandomDriver(_SlotView(env.cfg, env.rngs[i]), **driver.params)
+        return obs, use
 
-    obs, _ = start(np.ones(n, dtype=bool))
-    while (job >= 0).any():
-        action, _ = driver.predict(obs, deterministic=True)
-        obs, _, term, trunc, info = env.step(action)
-        live = job >= 0
-        peak_beta[live] = np.maximum(peak_beta[live], np.abs(info["side_slip"][live]))
-        peak_roll[live] = np.maximum(peak_roll[live], np.abs(info["roll"][live]))
-        loc = info["loss_of_control"]
-        new_loss = live & (first_loss == None) & (loc != None)  # noqa: E711
-        first_loss[new_loss] = loc[new_loss]
-        ended = (term | trunc) & live
-        for i in np.flatnonzero(ended):
-            t, s = float(info["sim_time"][i]), float(info["progress"][i])
-            j = int(job[i])
-            outcomes[j] = EpisodeOutcome(
-                seed=int(jobs[j][0]),
-                loss_of_control=first_loss[i],
-                success=bool(info["is_success"][i]),
-                truncated=bool(trunc[i] and not term[i]),
-                time_s=t,
-                progress_m=s,
-                mean_speed=s / t if t > 0 else 0.0,
-                peak_side_slip=float(peak_beta[i]),
-                peak_roll=float(peak_roll[i]),
-            )
-            if on_outcome is not None:
-                on_outcome(j, outcomes[j])
-        if ended.any():
-            obs = obs.copy()
+    try:
+        obs, _ = start(np.ones(n, dtype=bool))
+        while live.any():
+            if per_episode:
+                for i in np.flatnonzero(live):
+                    actions[i] = slot_drivers[i].predict(obs[i], deterministic=True)[0]
+            else:
+                actions, _ = driver.predict(obs, deterministic=True)
+            obs, _, term, trunc, info = env.step(actions)
+            np.maximum(peak_beta, np.abs(info["side_slip"]), out=peak_beta, where=live)
+            np.maximum(peak_roll, np.abs(info["roll"]), out=peak_roll, where=live)
+            loc = info["loss_of_control"]
+            new_loss = live & ~lost & (loc != None)  # noqa: E711 (object array of str/None)
+            if new_loss.any():
+                first_loss[new_loss] = loc[new_loss]
+                lost |= new_loss
+            ended = (term | trunc) & live
+            if not ended.any():
+                continue
+            sim_time, progress, success = info["sim_time"], info["progress"], info["is_success"]
+            for i in np.flatnonzero(ended):
+                t, s = float(sim_time[i]), float(progress[i])
+                j = int(job[i])
+                outcomes[j] = EpisodeOutcome(
+                    seed=int(jobs[j][0]),
+                    loss_of_control=first_loss[i],
+                    success=bool(success[i]),
+                    truncated=bool(trunc[i] and not term[i]),
+                    time_s=t,
+                    progress_m=s,
+                    mean_speed=s / t if t > 0 else 0.0,
+                    peak_side_slip=float(peak_beta[i]),
+                    peak_roll=float(peak_roll[i]),
+                )
+                if on_outcome is not None:
+                    on_outcome(j, outcomes[j])
             started = start(ended)
             if started is not None:
-                obs[ended] = started[0][ended]
-    venv.close()
+                new_obs, use = started
+                obs = obs.copy()
+                obs[use] = new_obs[use]
+    finally:
+        venv.close()
     return outcomes  # type: ignore[return-value]
 
 

@@ -15,6 +15,7 @@ import argparse
 import json
 import platform
 import sys
+from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
@@ -23,9 +24,10 @@ import yaml
 
 import tracked_env  # noqa: F401  (registers the ids)
 from agents import load_driver, parse_spec
+from tracked_env.config import EnvConfig
 
 from . import plots
-from .conditions import SETS, check_conditions, conditions_of, named_set, parse_grid
+from .conditions import SETS, Condition, check_conditions, conditions_of, named_set, parse_grid
 from .paths import loss_episodes
 from .results import atomic_write, row, to_csv, to_json, to_markdown
 from .sweep import blocks_of, run_sweep
@@ -106,14 +108,32 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        return run(args)
-    except ValueError as e:
+        plan = check(args)
+    except (ValueError, gym.error.Error) as e:
+        # bad input (a driver spec, grid axis or value, env id or kwarg, another sweep's
+        # directory): named, exit code 2, nothing written
         print(f"error: {e}", file=sys.stderr)
         return 2
+    return run(args, plan)
 
 
-def run(args) -> int:
-    # ---- check everything before any work
+@dataclass(frozen=True)
+class Plan:
+    """A checked sweep, ready to run."""
+
+    what: str  # "set standard v1" or "grid friction=..."
+    conditions: list[Condition]
+    drivers: list[str]  # the specs, in command-line order, without repeats
+    envs: dict[str, str]  # driver spec -> the env id it runs on
+    configs: dict[str, EnvConfig]  # driver spec -> its env's config
+    env_kwargs: dict
+    definition: dict  # what sweep.json holds: a resumed sweep must match it
+
+
+def check(args) -> Plan:
+    """Everything checked before any work: the drivers (built once on their envs), the
+    env kwargs, every condition's reset options, and ``--out`` (empty, or holding this
+    very sweep). Raises ``ValueError`` naming the problem."""
     if args.episodes < 1:
         raise ValueError(f"--episodes must be >= 1, got {args.episodes}")
     if args.slots < 1:
@@ -144,16 +164,26 @@ def run(args) -> int:
         "set_version": version,
         "grid": {a: list(v) for a, v in grid.items()},
     }
-    out: Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
-    sweep_file = out / "sweep.json"
+    sweep_file = args.out / "sweep.json"
     if sweep_file.is_file():
         before = json.loads(sweep_file.read_text())
         if before != json.loads(json.dumps(definition)):
             raise ValueError(
-                f"{out} holds another sweep ({sweep_file}); use a new --out or delete it"
+                f"{args.out} holds another sweep ({sweep_file}); use a new --out or delete it"
             )
-    else:
+    elif args.out.exists() and (not args.out.is_dir() or any(args.out.iterdir())):
+        raise ValueError(f"--out {args.out} exists and holds no sweep.json; use a new --out")
+    return Plan(what, conditions, drivers, envs, configs, env_kwargs, definition)
+
+
+def run(args, plan: Plan) -> int:
+    """Run (or resume) the sweep ``check`` planned and write its files."""
+    what, conditions, drivers = plan.what, plan.conditions, plan.drivers
+    envs, configs, env_kwargs = plan.envs, plan.configs, plan.env_kwargs
+    definition = plan.definition
+    out: Path = args.out
+    sweep_file = out / "sweep.json"
+    if not sweep_file.is_file():
         atomic_write(sweep_file, json.dumps(definition, indent=2) + "\n")
 
     # ---- run (resuming what is done)

@@ -3,6 +3,8 @@ their paths (the sweep itself keeps no trajectories)."""
 
 from __future__ import annotations
 
+from itertools import zip_longest
+
 import gymnasium as gym
 import numpy as np
 
@@ -14,24 +16,24 @@ from .conditions import Condition, episode_seed
 
 def loss_episodes(results, conditions, envs, env_kwargs, configs, seed, limit) -> list[dict]:
     """Up to ``limit`` loss-of-control episodes, spread over drivers and kinds."""
-    picks: list[tuple[str, Condition, int, str]] = []
-    seen_kinds: set[tuple[str, str]] = set()
+    per_driver: dict[str, list[tuple[str, Condition, int, str]]] = {}
     for (driver, key), outcomes in results.items():
         cond = next(c for c in conditions if c.key == key)
+        mine = per_driver.setdefault(driver, [])
         for k, o in enumerate(outcomes):
-            if o.loss_of_control and (driver, o.loss_of_control) not in seen_kinds:
-                seen_kinds.add((driver, o.loss_of_control))
-                picks.append((driver, cond, k, o.loss_of_control))
-    picks = picks[:limit]
+            if o.loss_of_control and all(p[3] != o.loss_of_control for p in mine):
+                mine.append((driver, cond, k, o.loss_of_control))
+    # round robin over the drivers, so each gets a panel before any gets a second
+    picks = [p for rank in zip_longest(*per_driver.values()) for p in rank if p][:limit]
     episodes = []
     for driver, cond, k, kind in picks:
         env = gym.make(envs[driver], **env_kwargs)
         cfg = configs[driver]
-        drv = load_driver(driver, env.unwrapped)
         obs, info = env.reset(seed=episode_seed(seed, cond, k), options=cond.options(cfg))
+        drv = load_driver(driver, env.unwrapped)  # after the reset, as run_jobs builds it
         path = [(info["x"], info["y"])]
         while True:
-            action, _ = drv.predict(obs)
+            action, _ = drv.predict(obs, deterministic=True)
             obs, _, term, trunc, info = env.step(action)
             path.append((info["x"], info["y"]))
             if term or trunc or info["loss_of_control"]:
@@ -46,10 +48,15 @@ def loss_episodes(results, conditions, envs, env_kwargs, configs, seed, limit) -
             cfg.course.road_width,
         )
         env.close()
+        if info["loss_of_control"] != kind:
+            raise RuntimeError(
+                f"{driver} on {cond.key}, episode {k}: the sweep counted {kind!r}, the "
+                f"replay through gymnasium.make gives {info['loss_of_control']!r}"
+            )
         episodes.append(
             {
                 "driver": driver,
-                "kind": info["loss_of_control"] or kind,
+                "kind": kind,
                 "condition": cond.key.replace(",", ", "),
                 "centreline": C.centreline(row, step=0.5),
                 "half_width": 0.5 * cfg.course.road_width,

@@ -71,7 +71,13 @@ def heat_maps(rows: list[dict], path: Path) -> bool:
     drivers = list(dict.fromkeys(r["driver"] for r in numeric))
     mus = sorted({r["friction"] for r in numeric})
     radii = sorted({r["radius"] for r in numeric})
-    fig, axes = plt.subplots(1, len(drivers), figsize=(3.2 * len(drivers) + 1, 3.4), squeeze=False)
+    fig, axes = plt.subplots(
+        1,
+        len(drivers),
+        figsize=(3.4 * len(drivers) + 1.2, 3.6),
+        squeeze=False,
+        layout="constrained",
+    )
     for ax, driver in zip(axes[0], drivers, strict=True):
         pooled = _pool(numeric, driver, ("friction", "radius"))
         grid = np.full((len(radii), len(mus)), np.nan)
@@ -84,9 +90,10 @@ def heat_maps(rows: list[dict], path: Path) -> bool:
         ax.set_xticks(range(len(mus)), [f"{m:g}" for m in mus])
         ax.set_yticks(range(len(radii)), [f"{r:g}" for r in radii])
         ax.set_xlabel("friction")
-        ax.set_ylabel("radius [m]")
+        if ax is axes[0][0]:
+            ax.set_ylabel("radius [m]")
         ax.set_title(driver, fontsize=9)
-    fig.colorbar(im, ax=axes[0].tolist(), label="loss of control [%]")
+    fig.colorbar(im, ax=axes[0].tolist(), label="loss of control [%] (other axes pooled)")
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return True

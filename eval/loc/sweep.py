@@ -121,5 +121,6 @@ def run_sweep(
         "episodes_run": total,
         "wall_s": wall,
         "episodes_per_s": total / wall if total else 0.0,
+        "blocks_loaded": len(blocks) - len(todo),
     }
     return done, stats
