@@ -114,7 +114,15 @@ def main(argv: list[str] | None = None) -> int:
         # directory): named, exit code 2, nothing written
         print(f"error: {e}", file=sys.stderr)
         return 2
-    return run(args, plan)
+    try:
+        return run(args, plan)
+    except KeyboardInterrupt:
+        print(
+            f"\ninterrupted: the finished blocks are saved in {args.out}; run the same "
+            "command again to resume",
+            file=sys.stderr,
+        )
+        return 130
 
 
 @dataclass(frozen=True)

@@ -56,7 +56,12 @@ def load_block(block: Block, root: Path) -> list[EpisodeOutcome] | None:
     if not p.is_file():
         return None
     data = json.loads(p.read_text())
-    if data["driver"] != block.driver or data["condition"] != block.condition.key:
+    if (
+        data["driver"] != block.driver
+        or data["condition"] != block.condition.key
+        or data["first"] != block.first
+        or len(data["outcomes"]) != block.count
+    ):
         raise RuntimeError(f"{p} belongs to another block: delete it or use a new --out")
     return [EpisodeOutcome(**o) for o in data["outcomes"]]
 

@@ -1,0 +1,59 @@
+"""Bad input to ``python -m eval.loc`` is refused before any work: exit code 2, a
+message naming the bad value, and nothing written."""
+
+from __future__ import annotations
+
+import pytest
+
+from eval.loc.cli import main
+
+
+@pytest.mark.parametrize(
+    "change,word",
+    [
+        (["--driver", "pid"], "pid"),  # unknown driver
+        (["--driver", "path:grip=2"], "grip"),  # unknown driver parameter
+        (["--driver", "path:assumed_friction=0"], "assumed_friction"),  # out of range
+        (["--driver", "ppo:/no/such/model"], "/no/such/model"),
+        (["--grid", "mu=0.3"], "mu"),  # unknown grid axis
+        (["--grid", "friction=0.3,2.5"], "2.5"),  # out of range
+        (["--grid", "radius=15,wide"], "wide"),
+        (["--grid", "speed=40"], "40"),
+        (["--grid", "patch=oil"], "oil"),
+        (["--driver", "gear", "--env", "CVRT-Corner-v0"], "CVRT-CornerGear-v0"),  # wrong env
+        (["--driver", "path", "--env", "CVRT-CornerGear-v0"], "CVRT-Corner-v0"),
+        (["--env", "CVRT-Nope-v0"], "Nope"),
+        (["--env-kwargs", "grip=1"], "grip"),  # unknown env kwarg
+        (["--env-kwargs", "road_width=1"], "road_width"),  # out of range
+        (["--episodes", "0"], "--episodes"),
+        (["--slots", "0"], "--slots"),
+    ],
+)
+def test_bad_input_exits_2_naming_it_and_writes_nothing(tmp_path, capsys, change, word):
+    out = tmp_path / "loc"
+    argv = {"--driver": ["random"], "--grid": ["friction=0.3"], "--episodes": ["2"]}
+    for flag, value in zip(change[::2], change[1::2], strict=True):
+        argv[flag] = [value]
+    args = [x for flag, values in argv.items() for v in values for x in (flag, v)]
+    assert main([*args, "--out", str(out), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "error" in err and word in err
+    assert not out.exists()
+
+
+def test_unknown_set_is_refused_by_the_parser(tmp_path, capsys):
+    out = tmp_path / "loc"
+    with pytest.raises(SystemExit) as e:
+        main(["--driver", "path", "--set", "nope", "--out", str(out)])
+    assert e.value.code == 2 and "nope" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_a_foreign_directory_is_refused(tmp_path, capsys):
+    out = tmp_path / "loc"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine\n")
+    args = ["--driver", "path", "--grid", "friction=0.3", "--episodes", "2"]
+    assert main([*args, "--out", str(out)]) == 2
+    assert "sweep.json" in capsys.readouterr().err
+    assert [p.name for p in out.iterdir()] == ["notes.txt"]

@@ -1,0 +1,221 @@
+"""eval.loc end to end: the files and their columns, rates consistent with their counts,
+determinism, independence of ``--slots``, resumption after an interruption, and
+atomic writes."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+
+import pytest
+
+import eval.loc.sweep as sweep_module
+from agents import wilson_interval
+from agents.evaluate import run_jobs as real_run_jobs
+from eval.loc.cli import main
+from eval.loc.results import COLUMNS, atomic_write
+from tracked_env.events import LOC_KINDS
+
+#: 4 conditions, a tight corner at a brisk pace, so both outcomes occur
+GRID = ["--grid", "friction=0.2,0.8", "radius=15", "speed=8", "patch=none,corner"]
+EPISODES = 12
+#: a 12 s time limit (the registered 60 s would let a few random-driver episodes
+#: wander on for 600 steps, the whole test's run time); through both make and make_vec
+TIME_LIMIT = ["--env-kwargs", "max_episode_steps=120"]
+
+
+def sweep_args(out, *extra) -> list[str]:
+    return [
+        "--driver",
+        "path",
+        "--driver",
+        "random",
+        *GRID,
+        "--episodes",
+        str(EPISODES),
+        "--out",
+        str(out),
+        "--no-progress",
+        "--paths",
+        "0",
+        *TIME_LIMIT,
+        *extra,
+    ]
+
+
+@pytest.fixture
+def small_blocks(monkeypatch):
+    """Blocks of 5 episodes, so 12 episodes make blocks of 5, 5 and 2."""
+    monkeypatch.setattr(sweep_module, "BLOCK", 5)
+
+
+@pytest.fixture
+def counted(monkeypatch):
+    """The number of episodes ``run_jobs`` runs, as the sweep calls it."""
+    count = {"episodes": 0}
+
+    def counting(driver, env_id, jobs, env_kwargs, slots, on_outcome=None):
+        count["episodes"] += len(jobs)
+        return real_run_jobs(driver, env_id, jobs, env_kwargs, slots, on_outcome=on_outcome)
+
+    monkeypatch.setattr(sweep_module, "run_jobs", counting)
+    return count
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """One uninterrupted sweep with the default slots, which the others must equal."""
+    out = tmp_path_factory.mktemp("loc") / "reference"
+    assert main(sweep_args(out)) == 0
+    return out
+
+
+def read_rows(out) -> list[dict]:
+    with open(out / "results.csv") as f:
+        return list(csv.DictReader(f))
+
+
+def test_small_sweep_writes_consistent_files(reference):
+    out = reference
+    for name in ("results.csv", "results.json", "summary.md", "loc_vs_friction.png"):
+        assert (out / name).is_file(), name
+    assert (out / "loc_heatmap.png").is_file()
+    rows = read_rows(out)
+    assert list(rows[0]) == list(COLUMNS)
+    for col in (
+        "driver",
+        "friction",
+        "radius",
+        "speed",
+        "patch",
+        "episodes",
+        "losses_of_control",
+        "loc_rate",
+        "wilson_low",
+        "wilson_high",
+        "spin_out",
+        "rollover",
+        "road_departure",
+        "numerical",
+        "success_rate",
+        "mean_time_s",
+        "mean_speed",
+        "peak_side_slip_deg",
+        "peak_roll_deg",
+    ):  # the issue's list
+        assert col in rows[0], col
+    assert len(rows) == 2 * 4
+    assert {r["driver"] for r in rows} == {"path", "random"}
+    losses_seen = 0
+    for r in rows:
+        n, loc, succ = int(r["episodes"]), int(r["losses_of_control"]), int(r["successes"])
+        assert n == EPISODES
+        assert sum(int(r[k]) for k in LOC_KINDS) == loc  # every loss has one kind
+        assert loc + succ <= n
+        assert float(r["loc_rate"]) == pytest.approx(loc / n, abs=1e-6)  # CSV keeps 6 digits
+        assert float(r["success_rate"]) == pytest.approx(succ / n, abs=1e-6)
+        lo, hi = float(r["wilson_low"]), float(r["wilson_high"])
+        assert (lo, hi) == pytest.approx(wilson_interval(loc, n), abs=1e-6)
+        assert lo <= loc / n <= hi and lo < hi
+        losses_seen += loc
+    assert 0 < losses_seen < 2 * 4 * EPISODES  # both outcomes occur: not vacuous
+
+    doc = json.loads((out / "results.json").read_text())
+    h = doc["header"]
+    assert [d["spec"] for d in h["drivers"]] == ["path", "random"]
+    assert {d["env_id"] for d in h["drivers"]} == {"CVRT-Corner-v0"}
+    assert h["env_kwargs"] == {"max_episode_steps": 120}
+    assert h["seed"] == 0 and h["episodes"] == EPISODES
+    assert h["grid"]["friction"] == [0.2, 0.8] and h["grid"]["patch"] == ["none", "corner"]
+    assert h["versions"]["numpy"] and h["versions"]["gymnasium"]
+    assert len(doc["rows"]) == len(rows)
+    summary = (out / "summary.md").read_text()
+    assert "| `path` |" in summary and "| `random` |" in summary
+    assert not list(out.rglob("*.tmp"))  # no temporary file left behind
+
+
+def test_same_command_twice_gives_identical_results(tmp_path, reference):
+    again = tmp_path / "again"
+    assert main(sweep_args(again)) == 0
+    assert (again / "results.csv").read_bytes() == (reference / "results.csv").read_bytes()
+    assert (again / "summary.md").read_text() == (reference / "summary.md").read_text()
+
+
+@pytest.mark.parametrize("slots", [1, 3])
+def test_results_do_not_depend_on_slots(tmp_path, reference, slots):
+    # 1 and 3 run serially, the reference's 48 in parallel; 3 does not divide 12, so
+    # slots are refilled mid-condition (7 would do as well, but costs ~10 ms per
+    # step in the OpenMP layer on a shared machine)
+    out = tmp_path / f"s{slots}"
+    assert main(sweep_args(out, "--slots", str(slots))) == 0
+    assert (out / "results.csv").read_bytes() == (reference / "results.csv").read_bytes()
+
+
+def test_interrupted_sweep_resumes_without_redoing_finished_blocks(
+    tmp_path, monkeypatch, small_blocks, counted, reference
+):
+    whole = 2 * 4 * EPISODES
+
+    # interrupt after 30 episodes of the first driver (a Ctrl-C inside run_jobs)
+    out = tmp_path / "resumed"
+    seen = {"n": 0}
+
+    def interrupting(driver, env_id, jobs, env_kwargs, slots, on_outcome=None):
+        def on(j, o):
+            on_outcome(j, o)
+            seen["n"] += 1
+            if seen["n"] == 30:
+                raise KeyboardInterrupt
+
+        return real_run_jobs(driver, env_id, jobs, env_kwargs, slots, on_outcome=on)
+
+    monkeypatch.setattr(sweep_module, "run_jobs", interrupting)
+    assert main(sweep_args(out, "--slots", "3")) == 130
+    assert not (out / "results.csv").exists()
+    saved = sorted(out.rglob("blocks/*/*/*.json"))
+    assert saved  # some blocks were finished and kept
+    done = sum(len(json.loads(p.read_text())["outcomes"]) for p in saved)
+    assert 0 < done <= 30
+
+    # the same command again: only the rest is run, and the results are the same
+    counted["episodes"] = 0
+
+    def counting(driver, env_id, jobs, env_kwargs, slots, on_outcome=None):
+        counted["episodes"] += len(jobs)
+        return real_run_jobs(driver, env_id, jobs, env_kwargs, slots, on_outcome=on_outcome)
+
+    monkeypatch.setattr(sweep_module, "run_jobs", counting)
+    assert main(sweep_args(out, "--slots", "3")) == 0
+    assert counted["episodes"] == whole - done
+    assert (out / "results.csv").read_bytes() == (reference / "results.csv").read_bytes()
+
+    # and once more: nothing left to run
+    counted["episodes"] = 0
+    assert main(sweep_args(out)) == 0
+    assert counted["episodes"] == 0
+    assert (out / "results.csv").read_bytes() == (reference / "results.csv").read_bytes()
+
+
+def test_a_directory_of_another_sweep_is_refused(reference, capsys):
+    out = reference
+    before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    for change in (["--seed", "1"], ["--episodes", "13"]):
+        capsys.readouterr()
+        assert main(sweep_args(out, *change)) == 2
+        assert "another sweep" in capsys.readouterr().err
+    assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+
+
+def test_atomic_write_leaves_the_old_file_on_a_crash(tmp_path, monkeypatch):
+    path = tmp_path / "results.csv"
+    atomic_write(path, "old\n")
+
+    def crash(fd):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(os, "fsync", crash)
+    with pytest.raises(OSError, match="disk full"):
+        atomic_write(path, "new, half written\n")
+    assert path.read_text() == "old\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["results.csv"]  # no temporary file
