@@ -74,6 +74,16 @@ def versions() -> dict:
     return out
 
 
+def threading_layer() -> str | None:
+    """The numba threading layer the parallel kernel ran on (None: it did not run)."""
+    import numba
+
+    try:
+        return numba.threading_layer()
+    except ValueError:
+        return None
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m eval.loc", description=__doc__.split("\n\n")[0])
     p.add_argument(
@@ -231,6 +241,7 @@ def run(args, plan: Plan) -> int:
         "run": {
             **stats,
             "episodes_per_s": stats["episodes_run"] / stats["wall_s"] if stats["wall_s"] else None,
+            "numba_threading_layer": threading_layer(),
         },
     }
     atomic_write(

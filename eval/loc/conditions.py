@@ -11,7 +11,9 @@ Axes:
 - ``speed`` [m/s]: the demanded pace (``target_speed``); the vehicle enters at it;
 - ``patch``: ``none`` (uniform friction), ``corner`` (a low-friction patch on the
   corner), ``split`` (one half of the road slippery), ``step`` (a friction step near
-  the corner entry); the low friction is the env's ``low_friction`` draw.
+  the corner entry); the low friction is the env's ``low_friction`` draw (0.1-0.3 by
+  default), capped at the road's ``friction`` so a patch is never grippier than the
+  road.
 
 An axis left out takes the env's own per-episode draw.
 """
@@ -100,7 +102,11 @@ class Condition:
             if self.patch is not None:
                 f = replace(f, scenarios=(PATCHES[self.patch],), weights=(1.0,))
             if self.friction is not None:
-                f = replace(f, mu=(self.friction, self.friction))
+                # the slippery part is never grippier than the road: the env's low
+                # friction draw, capped at the road's friction
+                lo, hi = f.low_mu
+                low = (min(lo, self.friction), min(hi, self.friction))
+                f = replace(f, mu=(self.friction, self.friction), low_mu=low)
                 if self.patch is None:  # friction alone: uniform at that value
                     f = replace(f, scenarios=("uniform",), weights=(1.0,))
             opts["friction"] = f

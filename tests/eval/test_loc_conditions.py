@@ -67,6 +67,10 @@ def test_condition_options():
     uniform = Condition(friction=0.5).options(cfg)["friction"]
     assert uniform.scenarios == ("uniform",) and uniform.mu == (0.5, 0.5)
     assert Condition().options(cfg) == {}  # every axis left to the env's draw
+    # on a road slipperier than the patch draw, the patch is capped at the road's friction
+    icy = Condition(friction=0.15, patch="corner").options(cfg)["friction"]
+    assert cfg.friction.low_mu == (0.1, 0.3)
+    assert icy.mu == (0.15, 0.15) and icy.low_mu == (0.1, 0.15)
     patch_only = Condition(patch="corner").options(cfg)["friction"]
     assert patch_only.scenarios == ("patch",) and patch_only.mu == cfg.friction.mu
 
