@@ -159,6 +159,11 @@ def test_progress_is_capped_at_the_pace_and_reversing_loses_it():
     t = reward_terms(gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), done, -np.ones(3), cfg)
     np.testing.assert_allclose(t.progress, [0.1, 0.05, -0.1], rtol=1e-12)
     np.testing.assert_array_equal(t.late, [0.0, 0.0, 0.0])
+    # lateness is capped at the finish bonus (60): 100 s late at 1/s costs 60, not 100
+    t = reward_terms(
+        gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), done, np.full(3, 100.0), cfg
+    )
+    np.testing.assert_array_equal(t.late, [-60.0, 0.0, 0.0])
     # the dense form: w_t 1/s loses nothing at the pace, half of dt at half, 2 dt reversing
     paced = make_config("tracks", reward_pace=1.0)
     t = reward_terms(gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), done, -np.ones(3), paced)

@@ -13,8 +13,8 @@ the course length:
   (zero on open ground, which has no centreline);
 - ``reward_loss_of_control`` = ``-w_c`` on the episode's first loss of control only;
 - ``reward_finish`` = ``+w_f`` on reaching the end without ever losing control;
-- ``reward_late`` = ``-w_late * max(0, t - L / v_t)`` on that same step: every second
-  behind the pace at the finish.
+- ``reward_late`` = ``-min(w_late * max(0, t - L / v_t), w_f)`` on that same step:
+  every second behind the pace at the finish, up to the whole bonus.
 
 The reward is their sum, in that order. There is no cost per step of living, so
 ending an episode early is never a way out. The trade-off, with the defaults (w_p 1,
@@ -103,5 +103,6 @@ def reward_terms(
         lateral=lateral,
         loss_of_control=-rw.loss_of_control * first_loss,
         finish=rw.finish * finished,
-        late=-rw.late * np.maximum(late_s, 0.0) * finished,
+        # capped at the bonus: however late, finishing never scores below stopping
+        late=-np.minimum(rw.late * np.maximum(late_s, 0.0), rw.finish) * finished,
     )
