@@ -37,6 +37,14 @@ def info_rows(info: dict[str, Any], indices: Iterable[int]) -> list[dict[str, An
     """
     indices = list(indices)
     keys = [k for k in info if not k.startswith("_") and k not in AUTORESET_KEYS]
+    if len(indices) == 1:  # the single env's every step: no fancy indexing
+        i = indices[0]
+        return [
+            {
+                k: info[k][i] if info[k].ndim > 1 or info[k].dtype == object else info[k][i].item()
+                for k in keys
+            }
+        ]
     cols = []
     for k in keys:
         v = info[k]
