@@ -27,7 +27,7 @@ import numpy as np
 from tracked_env.physics import gear_table
 
 from .base import Driver
-from .planning import G, planned_speed, pursuit_curvature
+from .planning import PLAN_DEFAULTS, plan
 
 STEER_LEFT, STEER_NONE, STEER_RIGHT = 0, 1, 2  # the action's steer indices
 
@@ -38,18 +38,7 @@ class GearDriver(Driver):
 
     @classmethod
     def defaults(cls) -> dict:
-        return {
-            "assumed_friction": 0.5,
-            "margin": 0.8,
-            "brake": 0.5,
-            "lag": 1.0,
-            "lookahead": 1.2,
-            "min_lookahead": 4.0,
-            "engage": 0.3,
-            "release": 0.1,
-            "speed_gain": 1.0,
-            "radius_margin": 1.0,
-        }
+        return {**PLAN_DEFAULTS, "engage": 0.3, "release": 0.1, "radius_margin": 1.0}
 
     def __init__(self, env, **params):
         super().__init__(env, **params)
@@ -64,13 +53,9 @@ class GearDriver(Driver):
     def act(self, obs: np.ndarray) -> np.ndarray:
         p, o = self.params, self.obs
         n = obs.shape[0]
-        u = o(obs, "u")
-        mu_g = p["assumed_friction"] * G
+        u, v, demand = plan(o, obs, p)
         pace = o(obs, "target_speed")
         kappa_ahead = o.curvature(obs)
-        v = planned_speed(
-            kappa_ahead, o.preview, u, pace, p["margin"] * mu_g, p["brake"] * mu_g, p["lag"]
-        )
         # gear: top speed reaches the pace; turning circle fits the tightest corner ahead
         by_pace = np.searchsorted(self.top, pace)  # first gear with top >= pace
         by_pace = np.minimum(by_pace, self.top.size - 1)
@@ -84,10 +69,6 @@ class GearDriver(Driver):
         want = np.maximum(0.0, v + p["speed_gain"] * (v - u))
         level = np.clip(np.rint(want / self.top[gear] * (self.levels - 1)), 0, self.levels - 1)
         # steer with hysteresis on the curvature demand
-        lookahead = np.maximum(p["min_lookahead"], p["lookahead"] * np.abs(u))
-        demand = pursuit_curvature(
-            kappa_ahead[:, 0], o(obs, "lateral_error"), o(obs, "heading_error"), lookahead
-        )
         # judged on the curvature still missing (demand less the curvature now being
         # driven, r/u), since an engaged steer keeps turning the hull through the lag
         k_gear = self.turn_curvature[gear]

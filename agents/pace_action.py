@@ -28,6 +28,17 @@ def pace_offset(raw_obs: np.ndarray, view: ObservationView, max_track_speed: flo
     return np.repeat(pace[:, None], 2, axis=1)
 
 
+def _setup(wrapper, env) -> None:
+    """The pace reader of a wrapper around ``env`` (a belt-speed env only)."""
+    cfg = env_config(env)
+    if cfg.action_mode != "tracks":
+        name = type(wrapper).__name__
+        raise ValueError(f"{name} applies to CVRT-Corner-v0 (belt-speed actions)")
+    wrapper._view = ObservationView(cfg)
+    wrapper._max = cfg.max_track_speed
+    wrapper._obs = None
+
+
 def apply(action: np.ndarray, offset: np.ndarray) -> np.ndarray:
     return np.clip(np.asarray(action, dtype=np.float64) + offset, -1.0, 1.0).astype(np.float32)
 
@@ -37,12 +48,7 @@ class PaceResidual(gym.ActionWrapper):
 
     def __init__(self, env: gym.Env):
         super().__init__(env)
-        cfg = env_config(env)
-        if cfg.action_mode != "tracks":
-            raise ValueError("PaceResidual applies to CVRT-Corner-v0 (belt-speed actions)")
-        self._view = ObservationView(cfg)
-        self._max = cfg.max_track_speed
-        self._obs: np.ndarray | None = None
+        _setup(self, env)
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
@@ -63,12 +69,7 @@ class VecPaceResidual(VecEnvWrapper):
 
     def __init__(self, venv):
         super().__init__(venv)
-        cfg = env_config(venv)
-        if cfg.action_mode != "tracks":
-            raise ValueError("VecPaceResidual applies to CVRT-Corner-v0 (belt-speed actions)")
-        self._view = ObservationView(cfg)
-        self._max = cfg.max_track_speed
-        self._obs: np.ndarray | None = None
+        _setup(self, venv)
 
     def reset(self):
         self._obs = self.venv.reset()

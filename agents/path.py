@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from .base import Driver
-from .planning import G, planned_speed, pursuit_curvature
+from .planning import PLAN_DEFAULTS, plan
 
 
 class PathDriver(Driver):
@@ -34,19 +34,7 @@ class PathDriver(Driver):
 
     @classmethod
     def defaults(cls) -> dict:
-        return {
-            "assumed_friction": 0.5,
-            "margin": 0.8,
-            "brake": 0.5,
-            "lag": 1.0,
-            "lookahead": 1.2,
-            "min_lookahead": 4.0,
-            "yaw_gain": 1.0,
-            "lead": 2.0,
-            "speed_gain": 1.0,
-            "slip_limit": 0.05,
-            "slip_gain": 3.0,
-        }
+        return {**PLAN_DEFAULTS, "yaw_gain": 1.0, "lead": 2.0, "slip_limit": 0.05, "slip_gain": 3.0}
 
     def __init__(self, env, **params):
         super().__init__(env, **params)
@@ -58,16 +46,8 @@ class PathDriver(Driver):
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         p, o = self.params, self.obs
-        u, r = o(obs, "u"), o(obs, "yaw_rate")
-        mu_g = p["assumed_friction"] * G
-        pace = o(obs, "target_speed")
-        v = planned_speed(
-            o.curvature(obs), o.preview, u, pace, p["margin"] * mu_g, p["brake"] * mu_g, p["lag"]
-        )
-        lookahead = np.maximum(p["min_lookahead"], p["lookahead"] * np.abs(u))
-        kappa = pursuit_curvature(
-            o.curvature(obs)[:, 0], o(obs, "lateral_error"), o(obs, "heading_error"), lookahead
-        )
+        u, v, kappa = plan(o, obs, p)
+        r = o(obs, "yaw_rate")
         r_des = np.maximum(u, 0.0) * kappa
         # counter-steer a slide: beyond the slip limit, yaw away from the spin
         beta = o(obs, "side_slip")

@@ -53,3 +53,33 @@ def pursuit_curvature(
 ) -> np.ndarray:
     """(N,) [1/m] the path curvature that steers back onto the centreline."""
     return kappa_ref - 2.0 * (lateral_error + lookahead * np.sin(heading_error)) / lookahead**2
+
+
+#: The speed plan's and the pursuit's parameters, shared by the path and gear drivers
+#: (their docstrings give the meaning of each).
+PLAN_DEFAULTS = {
+    "assumed_friction": 0.5,
+    "margin": 0.8,
+    "brake": 0.5,
+    "lag": 1.0,
+    "lookahead": 1.2,
+    "min_lookahead": 4.0,
+    "speed_gain": 1.0,
+}
+
+
+def plan(view, obs: np.ndarray, p: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(forward speed u, planned speed v, pursuit curvature demand) (N,) each, from a
+    batch of observations read through ``view`` (``agents.base.ObservationView``)."""
+    u = view(obs, "u")
+    mu_g = p["assumed_friction"] * G
+    kappa_ahead = view.curvature(obs)
+    pace = view(obs, "target_speed")
+    v = planned_speed(
+        kappa_ahead, view.preview, u, pace, p["margin"] * mu_g, p["brake"] * mu_g, p["lag"]
+    )
+    lookahead = np.maximum(p["min_lookahead"], p["lookahead"] * np.abs(u))
+    demand = pursuit_curvature(
+        kappa_ahead[:, 0], view(obs, "lateral_error"), view(obs, "heading_error"), lookahead
+    )
+    return u, v, demand

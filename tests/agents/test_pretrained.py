@@ -33,7 +33,9 @@ def test_shipped_model_loads_and_acts(name):
     a, _ = drv.predict(obs)
     assert env.action_space.contains(np.asarray(a, env.action_space.dtype))
     batch, _ = drv.predict(np.stack([obs, obs]))
-    np.testing.assert_array_equal(batch[0], a)  # deterministic, same per row
+    # deterministic, the same per row (to float32 rounding: a batch matmul sums in
+    # another order than a single row's)
+    np.testing.assert_allclose(batch[0], a, rtol=1e-6, atol=1e-7)
 
 
 @pytest.mark.parametrize("name", sorted(SHIPPED))
