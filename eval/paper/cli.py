@@ -1,5 +1,6 @@
 """``python -m eval.paper --out DIR``: run Figs 6-10, write the PNGs and paper.json,
-print the table with its verdicts."""
+print the table with its verdicts; and the figure beyond the paper, braking from 12 m/s
+with and without the vehicle's limits (``braking.png``, :mod:`eval.braking`)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,8 @@ from tqdm import tqdm
 
 from tracked_env.physics import VehicleParams
 
+from ..braking import plot_braking, run_braking
+from ..braking import table as braking_table
 from ..gears import gear
 from . import experiments as X
 from .plots import plot_all
@@ -62,6 +65,13 @@ def reproduce(
     }
     result["verdicts"] = verdicts(result)
     result["notes"] = notes(result)
+    braking = run_braking()  # beyond the paper: the limits it leaves out
+    plot_braking(braking, out / "braking.png")
+    result["braking"] = {
+        "before": braking["before"]["summary"],
+        "after": braking["after"]["summary"],
+        "conditions": braking["conditions"],
+    }
     with open(out / "paper.json", "w") as fh:
         json.dump(result, fh, indent=2)
     return result
@@ -83,5 +93,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     result = reproduce(args.out, duration=args.duration, progress=not args.no_progress)
     print(render_table(result))
-    print(f"\nwrote {args.out / 'paper.json'} and fig6.png ... fig10.png")
+    b = result["braking"]
+    c = b["conditions"]
+    print(f"\nBeyond the paper: braking to rest from {c['speed_mps']:g} m/s on mu {c['mu']:g}")
+    print(braking_table({"before": {"summary": b["before"]}, "after": {"summary": b["after"]},
+                         "conditions": b["conditions"]}))  # fmt: skip
+    print(f"\nwrote {args.out / 'paper.json'}, fig6.png ... fig10.png and braking.png")
     return 0

@@ -14,7 +14,7 @@ import pytest
 
 from eval import paper
 
-FIGURES = ("fig6.png", "fig7.png", "fig8.png", "fig9.png", "fig10.png")
+FIGURES = ("fig6.png", "fig7.png", "fig8.png", "fig9.png", "fig10.png", "braking.png")
 FIG7_9_KEYS = ("radius_m", "side_slip_deg", "side_slip_peak_deg", "roll_deg", "roll_peak_deg")
 
 
@@ -93,3 +93,12 @@ def test_command_line_prints_the_table(tmp_path, capsys):
     printed = capsys.readouterr().out
     assert "initial slope" in printed and "Paper" in printed and "Verdict" in printed
     assert (tmp_path / "paper.json").is_file()
+
+
+def test_the_braking_figure_beyond_the_paper(run):
+    """The paper's model goes on end braking from 12 m/s on mu 0.84 (no pitch
+    equilibrium beyond 0.56 g); with the vehicle's limits it stays within 12 deg."""
+    _, result = run
+    b = result["braking"]
+    assert b["after"]["peak_pitch_deg"] < 12.0
+    assert b["before"]["failed_at_s"] is not None or b["before"]["peak_pitch_deg"] > 30.0
