@@ -11,8 +11,10 @@ import numpy as np
 
 from .base import Driver
 
-NORMALISATION_FILE = "vecnormalize.pkl"
+#: The files of a ``python -m train.ppo`` run directory (train.settings writes them).
 MODEL_FILE = "model.zip"
+NORMALISATION_FILE = "vecnormalize.pkl"
+CONFIG_FILE = "config.yml"
 
 
 def model_files(path: str | Path) -> tuple[Path, Path | None]:
@@ -28,6 +30,17 @@ def model_files(path: str | Path) -> tuple[Path, Path | None]:
             f"holding {MODEL_FILE}, or a .zip file)"
         )
     return model, (norm if norm.is_file() else None)
+
+
+def run_config(path: str | Path) -> dict:
+    """The ``config.yml`` of the run a model directory or zip belongs to ({} if none)."""
+    p = Path(path)
+    f = p / CONFIG_FILE if p.is_dir() else p.with_name(CONFIG_FILE)
+    if not f.is_file():
+        return {}
+    import yaml
+
+    return yaml.safe_load(f.read_text()) or {}
 
 
 class PPODriver(Driver):
@@ -46,16 +59,11 @@ class PPODriver(Driver):
         if norm_path is not None:
             with open(norm_path, "rb") as f:
                 self.normaliser = pickle.load(f)  # a VecNormalize without its venv
-        self.offset = None  # the pace-residual action map, if the run trained with it
-        cfg_file = model_path.with_name("config.yml")
-        if cfg_file.is_file():
-            import yaml
+        from .pace_action import WRAPPER
 
-            from .pace_action import WRAPPER
-
-            hp = (yaml.safe_load(cfg_file.read_text()) or {}).get("hyperparams") or {}
-            if hp.get("env_wrapper") == WRAPPER:
-                self.offset = WRAPPER
+        # the pace-residual action map, if the run trained with it
+        hp = run_config(model_path).get("hyperparams") or {}
+        self.offset = WRAPPER if hp.get("env_wrapper") == WRAPPER else None
         want = self.model.observation_space.shape
         if want != (len(self.obs.names),):
             raise ValueError(

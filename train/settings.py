@@ -17,12 +17,15 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from agents.ppo import CONFIG_FILE, MODEL_FILE, NORMALISATION_FILE
+
 from . import config_io
 
 DEFAULT_CONFIG = Path(__file__).with_name("hyperparams") / "ppo.yml"
 DEFAULT_ENV = "CVRT-Corner-v0"
 PACKAGES = ("numpy", "numba", "gymnasium", "stable-baselines3", "torch", "tracked-env")
-MODEL, VECNORM, CONFIG = "model.zip", "vecnormalize.pkl", "config.yml"
+# the run directory's files, named where the ppo: driver reads them
+CONFIG, MODEL, VECNORM = CONFIG_FILE, MODEL_FILE, NORMALISATION_FILE
 
 
 def _positive(name: str, value: int | None) -> None:

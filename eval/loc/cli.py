@@ -24,6 +24,7 @@ import yaml
 
 import tracked_env  # noqa: F401  (registers the ids)
 from agents import load_driver, parse_spec
+from agents.ppo import run_config
 from tracked_env.config import EnvConfig
 
 from . import plots
@@ -54,13 +55,11 @@ def driver_env(spec: str, env: str | None) -> str:
             raise ValueError(f"driver {spec!r} drives {want}, not --env {env}")
         return want
     if s.kind == "ppo":
-        cfg = Path(s.path) / "config.yml" if Path(s.path).is_dir() else None
-        if cfg is not None and cfg.is_file():
-            trained = yaml.safe_load(cfg.read_text()).get("env_id")
-            if trained and env is not None and env != trained:
-                raise ValueError(f"driver {spec!r} was trained on {trained}, not --env {env}")
-            if trained:
-                return trained
+        trained = run_config(s.path).get("env_id")
+        if trained and env is not None and env != trained:
+            raise ValueError(f"driver {spec!r} was trained on {trained}, not --env {env}")
+        if trained:
+            return trained
     return env or "CVRT-Corner-v0"
 
 
