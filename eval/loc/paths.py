@@ -38,15 +38,7 @@ def loss_episodes(results, conditions, envs, env_kwargs, configs, seed, limit) -
             path.append((info["x"], info["y"]))
             if term or trunc or info["loss_of_control"]:
                 break
-        ep = env.unwrapped.episode["course"]
-        row = C.make_course(
-            cfg.course.approach_length,
-            ep.get("corner_radius", 1.0),
-            ep.get("corner_angle", 0.0),
-            1 if ep.get("corner_direction", "left") == "left" else -1,
-            cfg.course.exit_length,
-            cfg.course.road_width,
-        )
+        row = env.unwrapped.task.state.courses[0].copy()  # the episode's course row
         env.close()
         if info["loss_of_control"] != kind:
             raise RuntimeError(
