@@ -35,6 +35,7 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 import os
+import shlex
 import signal
 import sys
 import time
@@ -62,6 +63,7 @@ INTERRUPTED = 128 + signal.SIGINT  # exit status after Ctrl-C (SIGTERM: 128 + 15
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m train.ppo",
+        allow_abbrev=False,  # --seed and --seeds are different options
         description="Train SB3 PPO on a CVR(T) env, save model.zip + config.yml, then "
         "evaluate it beside the classical driver on the same seeded episodes.",
     )
@@ -90,6 +92,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--threads", type=int, default=1, help="torch and numba threads (default 1)")
     p.add_argument("--verbose", type=int, default=1, choices=(0, 1), help="SB3 stdout log")
     p.add_argument("--no-progress-bar", action="store_true", help="hide the progress bar")
+    many = p.add_argument_group("several seeds (train.seeds)")
+    many.add_argument(
+        "--seeds", help="train one run per seed, e.g. 0,1,2,3, into --out/seed<N>, then summarise"
+    )
+    many.add_argument(
+        "--backend", choices=("serial", "ray"), default="serial",
+        help="with --seeds: one after another here, or in parallel as Ray tasks (one CPU each)",
+    )  # fmt: skip
+    many.add_argument(
+        "--address", help="Ray cluster to join (default: RAY_ADDRESS, else a new local one)"
+    )
     return p
 
 
@@ -217,7 +230,8 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
     previous = signal.signal(signal.SIGTERM, _raise_on_sigterm)
     s["run"].update(status="running", started_utc=dt.datetime.now(dt.timezone.utc).isoformat())
     s["run"]["versions"] = versions()
-    s["run"]["command"] = " ".join(["python -m train.ppo", *sys.argv[1:]])
+    here = shlex.join(["python", "-m", "train.ppo", *sys.argv[1:]])
+    s["run"]["command"] = s.get("command") or here
     config_io.write_yaml(out / CONFIG, config_record(s))
     interrupted = 0
     t0 = time.perf_counter()
@@ -271,7 +285,20 @@ def evaluate(s: dict[str, Any], episodes: int, seed: int) -> str | None:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if args.seeds is not None:
+        from .seeds import run_seeds
+
+        return run_seeds(args, sys.argv[1:] if argv is None else list(argv))
+    if args.backend != "serial" or args.address:
+        raise UsageError("--backend ray and --address train several seeds: give --seeds")
+    return run_one(args)
+
+
+def run_one(args: argparse.Namespace, command: str | None = None) -> int:
+    """One training run (``--seed``), as ``python -m train.ppo`` without ``--seeds``;
+    ``command`` is what ``config.yml`` records as the command that made it."""
     s = resolve(args)
+    s["command"] = command
     if s["timesteps"] != s["timesteps_requested"]:
         rollout = s["hyperparams"]["n_steps"] * s["n_envs"]
         print(f"note: {s['timesteps_requested']} steps rounded up to {s['timesteps']} "

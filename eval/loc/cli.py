@@ -25,10 +25,12 @@ import yaml
 import tracked_env  # noqa: F401  (registers the ids)
 from agents import load_driver, parse_spec
 from agents.ppo import run_config
+from tracked_env.cluster import RayUnavailable
 from tracked_env.config import EnvConfig
 
 from . import plots
 from .conditions import SETS, Condition, check_conditions, conditions_of, named_set, parse_grid
+from .distributed import TASK_EPISODES, RayBackend
 from .paths import loss_episodes
 from .results import atomic_write, row, to_csv, to_json, to_markdown
 from .sweep import blocks_of, run_sweep
@@ -110,6 +112,23 @@ def build_parser() -> argparse.ArgumentParser:
         "--slots", type=int, default=256, help="episodes run at once in the native vector env"
     )
     p.add_argument("--paths", type=int, default=6, help="loss-of-control episodes to draw")
+    p.add_argument(
+        "--backend",
+        choices=("serial", "ray"),
+        default="serial",
+        help="serial: one native batch here; ray: tasks on a Ray cluster (the [ray] extra)",
+    )
+    p.add_argument(
+        "--address",
+        default=None,
+        help="Ray cluster to join (default: RAY_ADDRESS, else a new local loopback-only one)",
+    )
+    p.add_argument(
+        "--task-episodes",
+        type=int,
+        default=TASK_EPISODES,
+        help=f"episodes per Ray task, at least (default {TASK_EPISODES})",
+    )
     p.add_argument("--no-progress", action="store_true")
     return p
 
@@ -118,7 +137,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         plan = check(args)
-    except (ValueError, gym.error.Error) as e:
+    except (ValueError, gym.error.Error, RayUnavailable) as e:
         # bad input (a driver spec, grid axis or value, env id or kwarg, another sweep's
         # directory): named, exit code 2, nothing written
         print(f"error: {e}", file=sys.stderr)
@@ -155,6 +174,14 @@ def check(args) -> Plan:
         raise ValueError(f"--episodes must be >= 1, got {args.episodes}")
     if args.slots < 1:
         raise ValueError(f"--slots must be >= 1, got {args.slots}")
+    if args.task_episodes < 1:
+        raise ValueError(f"--task-episodes must be >= 1, got {args.task_episodes}")
+    if args.address and args.backend != "ray":
+        raise ValueError(f"--address {args.address} needs --backend ray")
+    if args.backend == "ray":
+        from tracked_env.cluster import import_ray
+
+        import_ray()  # named now, not after the checks: pip install 'tracked-env[ray]'
     env_kwargs = parse_env_kwargs(args.env_kwargs)
     if args.set:
         grid, version = named_set(args.set)
@@ -206,6 +233,9 @@ def run(args, plan: Plan) -> int:
     # ---- run (resuming what is done)
     rows, stats = [], {"episodes_run": 0, "wall_s": 0.0}
     results = {}
+    backend = None
+    if args.backend == "ray":
+        backend = RayBackend(args.address, args.task_episodes)
     for d in drivers:
         blocks = blocks_of([d], conditions, args.episodes)
         cfg = configs[d]
@@ -218,11 +248,13 @@ def run(args, plan: Plan) -> int:
             out,
             args.slots,
             progress=not args.no_progress,
+            backend=backend,
         )
         stats["episodes_run"] += st["episodes_run"]
         stats["wall_s"] += st["wall_s"]
+        on = f" as {st['tasks']} Ray tasks on {st['workers']} CPUs" if "tasks" in st else ""
         print(
-            f"{d} on {envs[d]}: {st['episodes_run']} episodes run in {st['wall_s']:.1f} s "
+            f"{d} on {envs[d]}: {st['episodes_run']} episodes run{on} in {st['wall_s']:.1f} s "
             f"({st['episodes_per_s']:.0f} episodes/s); {st['blocks_loaded']} of {len(blocks)} "
             "blocks were done before"
         )
@@ -241,6 +273,7 @@ def run(args, plan: Plan) -> int:
             **stats,
             "episodes_per_s": stats["episodes_run"] / stats["wall_s"] if stats["wall_s"] else None,
             "numba_threading_layer": threading_layer(),
+            "backend": args.backend,
         },
     }
     atomic_write(

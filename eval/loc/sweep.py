@@ -76,6 +76,12 @@ def save_block(block: Block, root: Path, outcomes: list[EpisodeOutcome]) -> None
     atomic_write(block.path(root), json.dumps(data) + "\n")
 
 
+def jobs_of(block: Block, seed: int, options) -> list[tuple[int, dict]]:
+    """The block's episodes as ``run_jobs`` jobs: (episode seed, reset options)."""
+    ks = range(block.first, block.first + block.count)
+    return [(episode_seed(seed, block.condition, k), options) for k in ks]
+
+
 def run_sweep(
     env_id: str,
     env_kwargs: dict,
@@ -85,9 +91,14 @@ def run_sweep(
     root: Path,
     slots: int = 256,
     progress: bool = True,
+    backend=None,
 ) -> tuple[dict[Block, list[EpisodeOutcome]], dict]:
     """Every block's outcomes (loaded if already done, else run), and run statistics
-    (episodes run now, wall time, episodes per second)."""
+    (episodes run now, wall time, episodes per second, blocks loaded).
+
+    ``backend`` runs the blocks still to do: None runs them here, in one native batch of
+    ``slots`` episodes; a :class:`~.distributed.RayBackend` runs them as Ray tasks. Either
+    way each finished block is saved as soon as its last episode is in."""
     done: dict[Block, list[EpisodeOutcome]] = {}
     todo: list[Block] = []
     for b in blocks:
@@ -98,15 +109,42 @@ def run_sweep(
             done[b] = got
     total = sum(b.count for b in todo)
     bar = tqdm(total=total, unit="ep", disable=not progress or total == 0, desc="episodes")
+
+    def block_done(b: Block, outcomes: list[EpisodeOutcome]) -> None:
+        save_block(b, root, outcomes)
+        done[b] = outcomes
+
     t0 = time.perf_counter()
+    extra: dict = {}
+    try:
+        if todo and backend is not None:
+            extra = backend.run(
+                env_id, env_kwargs, todo, lambda b: jobs_of(b, seed, options_of(b.condition)),
+                slots, block_done, bar.update,
+            )  # fmt: skip
+        elif todo:
+            _run_here(env_id, env_kwargs, todo, seed, options_of, slots, block_done, bar.update)
+    finally:
+        bar.close()
+    wall = time.perf_counter() - t0
+    stats = {
+        "episodes_run": total,
+        "wall_s": wall,
+        "episodes_per_s": total / wall if total else 0.0,
+        "blocks_loaded": len(blocks) - len(todo),
+        **extra,
+    }
+    return done, stats
+
+
+def _run_here(env_id, env_kwargs, todo, seed, options_of, slots, block_done, tick) -> None:
+    """The serial backend: each driver's blocks in one native batch."""
     for driver in dict.fromkeys(b.driver for b in todo):
         mine = [b for b in todo if b.driver == driver]
         jobs, where = [], []
         for b in mine:
-            opts = options_of(b.condition)
-            for k in range(b.first, b.first + b.count):
-                jobs.append((episode_seed(seed, b.condition, k), opts))
-                where.append((b, k - b.first))
+            jobs += jobs_of(b, seed, options_of(b.condition))
+            where += [(b, k) for k in range(b.count)]
         pending = {b: [None] * b.count for b in mine}
         left = {b: b.count for b in mine}
 
@@ -115,17 +153,7 @@ def run_sweep(
             pending[b][k] = outcome
             left[b] -= 1
             if left[b] == 0:
-                save_block(b, root, pending[b])
-                done[b] = pending[b]
-            bar.update(1)
+                block_done(b, pending[b])
+            tick(1)
 
         run_jobs(driver, env_id, jobs, env_kwargs, slots, on_outcome=finished)
-    wall = time.perf_counter() - t0
-    bar.close()
-    stats = {
-        "episodes_run": total,
-        "wall_s": wall,
-        "episodes_per_s": total / wall if total else 0.0,
-        "blocks_loaded": len(blocks) - len(todo),
-    }
-    return done, stats
