@@ -25,6 +25,7 @@ here, is passed on to the workers.
 from __future__ import annotations
 
 import os
+import sys
 
 #: the version the ``[ray]`` extra pins (pyproject.toml); a test checks they agree
 RAY_VERSION = "2.60.0"
@@ -71,24 +72,32 @@ def connect(address: str | None = None, num_cpus: int | None = None):
     """The ``ray`` module, initialised: the running connection if there is one, else the
     cluster at ``address`` (or ``RAY_ADDRESS``), else a new loopback-only local cluster
     with ``num_cpus`` CPUs (default: all of this machine's)."""
-    ray = import_ray()
-    if ray.is_initialized():
-        return ray
+    running = sys.modules.get("ray")
+    if running is not None and running.is_initialized():
+        return running
     if num_cpus is not None and num_cpus < 1:
         raise ValueError(f"num_cpus must be >= 1, got {num_cpus}")
     address = address or os.environ.get("RAY_ADDRESS") or None
+    if not address:
+        # before Ray is imported: it reads these once, here and in every process it starts
+        os.environ.update(LOCAL_CLUSTER_ENV)
+    ray = import_ray()
     runtime_env = {"env_vars": worker_env()}
     if address:
         ray.init(address=address, runtime_env=runtime_env, log_to_driver=True)
-    else:
-        os.environ.update(LOCAL_CLUSTER_ENV)
-        ray.init(
-            num_cpus=num_cpus or os.cpu_count() or 1,
-            include_dashboard=False,
-            _node_ip_address=LOOPBACK,
-            runtime_env=runtime_env,
-            log_to_driver=True,
-        )
+        return ray
+    from ray._private import ray_constants
+
+    # Ray imported before the setting above (by the caller) read it as on; the node
+    # address below must not be rewritten to a routable one either way.
+    ray_constants.ENABLE_RAY_CLUSTER = False
+    ray.init(
+        num_cpus=num_cpus or os.cpu_count() or 1,
+        include_dashboard=False,
+        _node_ip_address=LOOPBACK,
+        runtime_env=runtime_env,
+        log_to_driver=True,
+    )
     return ray
 
 

@@ -138,7 +138,7 @@ def train_seed(args: argparse.Namespace, command: str) -> tuple[int, bytes, str]
         with tarfile.open(fileobj=buf, mode="w:gz") as tar:
             if one.out.exists():
                 tar.add(one.out, arcname=".")
-        return status, buf.getvalue(), log.getvalue()
+        return status, buf.getvalue(), log.getvalue().replace(str(one.out), str(args.out))
 
 
 def _unpack(data: bytes, out: Path) -> None:

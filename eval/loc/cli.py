@@ -252,6 +252,11 @@ def run(args, plan: Plan) -> int:
         )
         stats["episodes_run"] += st["episodes_run"]
         stats["wall_s"] += st["wall_s"]
+        if "tasks" in st:  # the Ray backend's: tasks, cluster CPUs, numba threads per worker
+            stats["tasks"] = stats.get("tasks", 0) + st["tasks"]
+            stats["workers"] = st["workers"]
+            threads = set(stats.get("worker_numba_threads", [])) | set(st["worker_numba_threads"])
+            stats["worker_numba_threads"] = sorted(threads)
         on = f" as {st['tasks']} Ray tasks on {st['workers']} CPUs" if "tasks" in st else ""
         print(
             f"{d} on {envs[d]}: {st['episodes_run']} episodes run{on} in {st['wall_s']:.1f} s "
