@@ -294,3 +294,18 @@ def test_missing_ray_is_named_before_any_work(tmp_path, monkeypatch, capsys):
     assert loc_cli.main([*SWEEP, *RAY, "--out", str(out)]) == 2
     assert "pip install 'tracked-env[ray]'" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_bench_ray_quick_compares_the_backends_on_the_same_work(local_cluster, tmp_path, capsys):
+    from eval import bench
+
+    out = tmp_path / "ray.json"
+    assert bench.main(["ray", "--quick", "--no-progress", "--out", str(out)]) == 0
+    r = json.loads(out.read_text())
+    assert r["identical"] is True
+    assert r["episodes"] == 2 * 100 and r["workers"] == 2
+    assert r["ray"]["tasks"] == 2 and r["ray"]["worker_numba_threads"] == [1]
+    assert r["serial"]["wall_s"] > 0 and r["ray"]["per_task_cost_ms"] > 0
+    t = r["targets"]["ray_overhead"]
+    assert t["met"] == (t["value"] <= 0.15)
+    assert "results identical block for block: yes" in capsys.readouterr().out

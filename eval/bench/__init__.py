@@ -3,6 +3,7 @@
     python -m eval.bench physics [--quick] [--out PATH]
     python -m eval.bench env [--quick] [--out PATH]
     python -m eval.bench train [--quick] [--timesteps N] [--threads N] [--out PATH]
+    python -m eval.bench ray [--quick] [--driver SPEC] [--episodes N] [--workers N] [--out PATH]
 
 ``physics``: the kernel's speed through :meth:`VehicleBatch.step` (control interval
 0.1 s, the validated default substep) over a realistic manoeuvre: steer steps into
@@ -27,6 +28,11 @@ with the shipped hyperparameters (``train/hyperparams/ppo.yml``) on both envs, a
 SB3's default PPO on ``Pendulum-v1`` in the same run (:func:`train.bench.measure_all`);
 the target is 6,000 steps/s on ``CVRT-Corner-v0`` on 2 cores.
 
+``ray``: a loss-of-control sweep (the ``standard`` set, 200 episodes per condition)
+run serially and on a local Ray cluster in the same run, with Ray's cost over serial
+against the 15% allowed, the per-task cost and work, and the scaling model
+(:mod:`.cluster`; needs the ``[ray]`` extra).
+
 A new benchmark is a function ``run(args) -> dict``, a ``render(dict) -> str`` and an
 entry in :data:`SUBCOMMANDS`; ``--out`` and ``--quick`` come with every subcommand.
 """
@@ -39,6 +45,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import NamedTuple
 
+from .cluster import add_ray_arguments, bench_ray, render_ray
 from .env import ENV_FULL, ENV_QUICK, VECTOR_SIZES, bench_env, render_env
 from .physics import BATCH_SIZES, FULL, QUICK, bench_physics, render_physics
 from .train import add_train_arguments, bench_train, render_train
@@ -108,6 +115,12 @@ SUBCOMMANDS: dict[str, Subcommand] = {
         add_train_arguments,
         bench_train,
         render_train,
+    ),
+    "ray": Subcommand(
+        "a loss-of-control sweep serially and on a local Ray cluster: Ray's cost",
+        add_ray_arguments,
+        bench_ray,
+        render_ray,
     ),
 }
 
