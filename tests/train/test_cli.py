@@ -84,6 +84,12 @@ def test_config_yml_repeats_the_hyperparameters(tmp_path, small_config):
         (["--timesteps", "-5"], "--timesteps must be a positive integer, got -5"),
         (["--n-envs", "0"], "--n-envs must be a positive integer"),
         (["--resume", "{tmp}/nowhere"], "nowhere"),
+        (["--seeds", "0,x"], "--seeds '0,x': give integers separated by commas"),
+        (["--seeds", "1,1"], "a seed is repeated"),
+        (["--seeds", "0,1", "--seed", "3"], "give --seeds or --seed, not both"),
+        (["--backend", "ray"], "--backend ray and --address train several seeds"),
+        (["--seeds", "0", "--address", "x:1"], "--address x:1 needs --backend ray"),
+        (["--seeds", "0,1", "--env-kwargs", "corner_radius=-3"], "corner_radius"),
     ],
 )
 def test_bad_input_is_named_before_training(tmp_path, small_config, argv, message):
@@ -104,3 +110,23 @@ def test_command_line_error_is_one_line():
     assert r.stderr.strip() == (
         "python -m train.ppo: error: --timesteps must be a positive integer, got -1"
     )
+
+
+def test_seeds_one_after_another_are_the_single_runs_and_summarised(tmp_path, small_config):
+    """--seeds N,M (serial backend): each seed's directory is the run --seed N makes."""
+    import json
+
+    import torch
+
+    argv = ["--timesteps", str(ROLLOUT), "--eval-episodes", "4", "--verbose", "0"]
+    assert _run(tmp_path / "single1", small_config, *argv, "--seed", "1") == 0
+    assert _run(tmp_path / "seeds", small_config, *argv, "--seeds", "0,1") == 0
+    one = PPO.load(tmp_path / "single1" / "model.zip").policy.state_dict()
+    again = PPO.load(tmp_path / "seeds" / "seed1" / "model.zip").policy.state_dict()
+    other = PPO.load(tmp_path / "seeds" / "seed0" / "model.zip").policy.state_dict()
+    assert all(torch.equal(one[k], again[k]) for k in one)
+    assert not all(torch.equal(one[k], other[k]) for k in one)
+    summary = json.loads((tmp_path / "seeds" / "seeds.json").read_text())
+    rates = [summary["per_seed"][s]["eval"]["results"]["ppo"]["loc_rate"] for s in ("0", "1")]
+    assert summary["ppo_over_seeds"]["loc_rate"]["mean"] == pytest.approx(sum(rates) / 2)
+    assert summary["ppo_over_seeds"]["loc_rate"]["max"] == max(rates)
