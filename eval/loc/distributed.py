@@ -34,6 +34,11 @@ from .sweep import Block
 #: of a few seconds of work are what keep the overhead small (see eval.bench ray)
 TASK_EPISODES = 500
 
+#: episodes a task runs at once, at most: a worker has one thread, and 128 vehicles per
+#: thread is what the serial backend's 256 slots on 2 threads give each thread (measured
+#: on the standard set, 2 workers: 256 slots a task cost 20% over serial, 128 about 0%)
+TASK_SLOTS = 128
+
 #: Ray retries of a task whose worker died
 MAX_RETRIES = 3
 
@@ -102,7 +107,8 @@ class RayBackend:
         t0 = time.perf_counter()
         for blocks in tasks:
             jobs = [j for b in blocks for j in jobs_of(b)]
-            ref = remote.remote(blocks[0].driver, env_id, kwargs_ref, jobs, min(slots, len(jobs)))
+            n = min(slots, TASK_SLOTS, len(jobs))
+            ref = remote.remote(blocks[0].driver, env_id, kwargs_ref, jobs, n)
             out[ref] = (blocks, time.perf_counter())
         try:
             while out:
