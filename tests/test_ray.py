@@ -309,3 +309,42 @@ def test_bench_ray_quick_compares_the_backends_on_the_same_work(local_cluster, t
     t = r["targets"]["ray_overhead"]
     assert t["met"] == (t["value"] <= 0.15)
     assert "results identical block for block: yes" in capsys.readouterr().out
+
+
+def test_interrupted_seeds_on_ray_save_and_resume(local_cluster, small_hyperparams, tmp_path):
+    """Ctrl-C while seeds train on Ray: each run in flight stops after its rollout and
+    comes back saved ("interrupted"); ``--resume DIR/seed<N>`` continues it."""
+    import _thread
+    import glob
+    import tempfile
+
+    from train import seeds as train_seeds
+
+    common = ["--config", str(small_hyperparams), "--timesteps", "2000000", "--verbose", "0",
+              "--eval-episodes", "0", "--no-progress-bar"]  # fmt: skip
+    before = set(glob.glob(f"{tempfile.gettempdir()}/train-seed-*/run/config.yml"))
+
+    def interrupt_once_training():
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            now = set(glob.glob(f"{tempfile.gettempdir()}/train-seed-*/run/config.yml"))
+            if len(now - before) >= 2:  # both runs have started training
+                time.sleep(1.0)
+                break
+            time.sleep(0.05)
+        _thread.interrupt_main()  # Ctrl-C in the main thread
+
+    threading.Thread(target=interrupt_once_training, daemon=True).start()
+    many = tmp_path / "seeds"
+    rc = train_ppo.main([*common, "--seeds", "0,1", "--backend", "ray", "--out", str(many)])
+    assert rc == train_seeds.INTERRUPTED
+    for n in (0, 1):
+        run = read_yaml(many / f"seed{n}" / "config.yml")["run"]
+        assert run["status"] == "interrupted"
+        assert 0 < run["num_timesteps"] < 2_000_000
+    done = read_yaml(many / "seed0" / "config.yml")["run"]["num_timesteps"]
+    more = str(done + 512)
+    resumed = ["--resume", str(many / "seed0"), "--timesteps", more, "--verbose", "0",
+               "--eval-episodes", "0", "--no-progress-bar"]  # fmt: skip
+    assert train_ppo.main(resumed) == 0
+    assert read_yaml(many / "seed0" / "config.yml")["run"]["num_timesteps"] == int(more)

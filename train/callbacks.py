@@ -92,3 +92,20 @@ class TaskStats(BaseCallback):
             for name, sums in self.term_sums.items():
                 self.logger.record(f"task/ep_{name[len(REWARD_PREFIX) :]}", float(np.mean(sums)))
         self._reset_window()
+
+
+class StopWhen(BaseCallback):
+    """Interrupts training (as Ctrl-C does: the run saves and can be resumed) at the end
+    of the first rollout after ``requested()`` returns True; how a run trained as a Ray
+    task is stopped (``train.seeds``)."""
+
+    def __init__(self, requested):
+        super().__init__()
+        self.requested = requested
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        if self.requested():
+            raise KeyboardInterrupt

@@ -216,7 +216,7 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
     Whatever happens, the model, its statistics and ``config.yml`` are saved."""
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
 
-    from .callbacks import TaskStats
+    from .callbacks import StopWhen, TaskStats
 
     out: Path = s["out"]
     venv = make_env(s, s["start"])
@@ -238,7 +238,9 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
     try:
         model.learn(
             total_timesteps=s["timesteps"] - start,
-            callback=CallbackList([TaskStats(), checkpoints]),
+            callback=CallbackList(
+                [TaskStats(), checkpoints, *([StopWhen(s["stop"])] if s.get("stop") else [])]
+            ),
             reset_num_timesteps=False,  # the count and the schedule continue on resume
             tb_log_name="PPO",
             progress_bar=_progress_bar(not args.no_progress_bar),
@@ -294,11 +296,12 @@ def main(argv: list[str] | None = None) -> int:
     return run_one(args)
 
 
-def run_one(args: argparse.Namespace, command: str | None = None) -> int:
+def run_one(args: argparse.Namespace, command: str | None = None, stop=None) -> int:
     """One training run (``--seed``), as ``python -m train.ppo`` without ``--seeds``;
-    ``command`` is what ``config.yml`` records as the command that made it."""
+    ``command`` is what ``config.yml`` records as the command that made it; ``stop()``,
+    if given, is asked after every rollout whether to stop as Ctrl-C does."""
     s = resolve(args)
-    s["command"] = command
+    s["command"], s["stop"] = command, stop
     if s["timesteps"] != s["timesteps_requested"]:
         rollout = s["hyperparams"]["n_steps"] * s["n_envs"]
         print(f"note: {s['timesteps_requested']} steps rounded up to {s['timesteps']} "

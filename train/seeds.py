@@ -23,6 +23,7 @@ import copy
 import io
 import json
 import shlex
+import signal
 import statistics
 import sys
 import tarfile
@@ -30,6 +31,7 @@ import tempfile
 from pathlib import Path
 
 from . import config_io
+from .ppo import INTERRUPTED, _raise_on_sigterm, run_one
 from .settings import CONFIG, DEFAULT_ENV, UsageError, resolve
 
 #: Ray retries of a seed whose worker died (each retry trains from scratch)
@@ -98,8 +100,6 @@ def run_seeds(args: argparse.Namespace, argv: list[str]) -> int:
     if args.backend == "ray":
         status = _on_ray(runs, commands, args.address)
     else:
-        from .ppo import run_one
-
         status = {}
         for n in seeds:
             print(f"---- seed {n}: {commands[n]}")
@@ -118,27 +118,50 @@ def run_seeds(args: argparse.Namespace, argv: list[str]) -> int:
 # ---------------------------------------------------------------- Ray
 
 
-def train_seed(args: argparse.Namespace, command: str) -> tuple[int, bytes, str]:
+def train_seed(args: argparse.Namespace, command: str, flag=None) -> tuple[int, bytes, str]:
     """What a Ray worker runs: one seed trained in a fresh directory of its own, sent
-    back as a tar archive (with its exit status and printed output)."""
-    from contextlib import redirect_stdout
+    back as a tar archive (with its exit status and printed output). ``flag`` (a
+    :class:`StopFlag` actor) set stops the run after its rollout, saved."""
+    from contextlib import redirect_stderr, redirect_stdout
 
-    from .ppo import run_one
+    stop = None
+    if flag is not None:
+        import ray
+
+        def stop() -> bool:
+            return ray.get(flag.get.remote())
+
+        if stop():  # stopped while this seed waited for a CPU
+            return INTERRUPTED, b"", "not started: interrupted before a CPU was free"
 
     with tempfile.TemporaryDirectory(prefix="train-seed-") as tmp:
         one = copy.copy(args)
         one.out = Path(tmp) / "run"
         log = io.StringIO()
         try:
-            with redirect_stdout(log):
-                status = run_one(one, command)
-        except KeyboardInterrupt:  # cancelled before training started
-            status = 130
+            with redirect_stdout(log), redirect_stderr(log):
+                status = run_one(one, command, stop)
+        except KeyboardInterrupt:  # stopped before training started
+            status = INTERRUPTED
         buf = io.BytesIO()
         with tarfile.open(fileobj=buf, mode="w:gz") as tar:
             if one.out.exists():
                 tar.add(one.out, arcname=".")
         return status, buf.getvalue(), log.getvalue().replace(str(one.out), str(args.out))
+
+
+class StopFlag:
+    """A flag the driver sets and every run polls (a Ray actor, no CPU): Ray's own
+    ``cancel`` does not reach a task inside torch or numba code."""
+
+    def __init__(self):
+        self.stop = False
+
+    def set(self) -> None:
+        self.stop = True
+
+    def get(self) -> bool:
+        return self.stop
 
 
 def _unpack(data: bytes, out: Path) -> None:
@@ -152,8 +175,9 @@ def _on_ray(runs: dict, commands: dict, address: str | None) -> dict[int, int]:
 
     ray = connect(address)
     remote = ray.remote(num_cpus=1, max_retries=MAX_RETRIES)(train_seed)
+    flag = ray.remote(num_cpus=0)(StopFlag).remote()
     print(f"{len(runs)} seeds on a Ray cluster of {cluster_cpus(ray)} CPUs, one CPU each")
-    refs = {remote.remote(one, commands[n]): n for n, one in runs.items()}
+    refs = {remote.remote(one, commands[n], flag): n for n, one in runs.items()}
     status: dict[int, int] = {}
 
     def collect(ref) -> None:
@@ -162,22 +186,29 @@ def _on_ray(runs: dict, commands: dict, address: str | None) -> dict[int, int]:
             code, data, log = ray.get(ref)
         except (ray.exceptions.TaskCancelledError, ray.exceptions.RayTaskError) as e:
             print(f"---- seed {n}: {type(e).__name__}: {e}", file=sys.stderr)
-            status[n] = 130 if isinstance(e, ray.exceptions.TaskCancelledError) else 1
+            status[n] = INTERRUPTED if isinstance(e, ray.exceptions.TaskCancelledError) else 1
             return
-        _unpack(data, runs[n].out)
+        if data:
+            _unpack(data, runs[n].out)
         status[n] = code
         print(f"---- seed {n}: {commands[n]}\n{log.rstrip()}")
 
+    previous = signal.signal(signal.SIGTERM, _raise_on_sigterm)
     try:
         while refs:
-            ready, _ = ray.wait(list(refs), num_returns=1)
-            collect(ready[0])
+            # a timeout, so that Ctrl-C and SIGTERM are handled while the runs go on
+            ready, _ = ray.wait(list(refs), num_returns=1, timeout=0.5)
+            if ready:
+                collect(ready[0])
     except KeyboardInterrupt:
-        # Each run in flight gets KeyboardInterrupt, saves what it learned and returns.
-        for ref in refs:
-            ray.cancel(ref)
+        print("\ninterrupted: stopping the runs in flight (each saves its model)", file=sys.stderr)
+        # Each run in flight stops after its rollout, saves what it learned and returns;
+        # the runs not started yet start, see the flag and return at once.
+        flag.set.remote()
         for ref in list(refs):
             collect(ref)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     return status
 
 
