@@ -60,9 +60,11 @@ def _files(out: Path) -> dict[str, bytes]:
     """What must not depend on the backend: the rows and every block's outcomes."""
     got = {"results.csv": (out / "results.csv").read_bytes()}
     got["rows"] = json.dumps(json.loads((out / "results.json").read_text())["rows"]).encode()
-    for p in sorted((out / "blocks").rglob("*.json")):
-        got[str(p.relative_to(out))] = p.read_bytes()
-    return got
+    return {**got, **_block_files(out)}
+
+
+def _block_files(out: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("blocks/**/*.json"))}
 
 
 def _header(out: Path) -> dict:
@@ -84,39 +86,64 @@ def test_sweep_on_ray_equals_the_serial_sweep(local_cluster, serial_sweep, tmp_p
 
 
 def _ray_workers_running(name: str) -> list[int]:
+    """Our cluster's workers (descendants of this process) running a task ``name``."""
     pids = []
-    for d in Path("/proc").iterdir():
-        if d.name.isdigit():
-            try:
-                title = (d / "cmdline").read_bytes().split(b"\0")[0].decode()
-            except OSError:
-                continue
-            if title.startswith(f"ray::{name}"):
-                pids.append(int(d.name))
+    for pid in _descendants(os.getpid()):
+        try:
+            title = (Path("/proc") / str(pid) / "cmdline").read_bytes().split(b"\0")[0].decode()
+        except OSError:
+            continue
+        if title.startswith(f"ray::{name}"):  # a Ray worker's title while it runs the task
+            pids.append(pid)
     return pids
 
 
 def test_a_worker_killed_mid_sweep_is_retried_with_the_same_results(
     local_cluster, serial_sweep, tmp_path
 ):
+    import gymnasium as gym
+
+    from eval.loc.conditions import conditions_of, parse_grid
+    from eval.loc.distributed import RayBackend
+
     out = tmp_path / "loc"
-    status = {}
+    cfg = gym.make("CVRT-Corner-v0").unwrapped.cfg
+    conditions = conditions_of(parse_grid(["friction=0.3,0.84", "radius=15", "speed=8"]))
+    blocks = loc_sweep.blocks_of(["path"], conditions, 100)
+    backend = RayBackend(task_episodes=50)
     sweep = threading.Thread(
-        target=lambda: status.setdefault("rc", loc_cli.main([*SWEEP, *RAY, "--out", str(out)]))
-    )
+        target=lambda: loc_sweep.run_sweep(
+            "CVRT-Corner-v0", {}, lambda c: c.options(cfg), blocks, 7, out, progress=False,
+            backend=backend,
+        )
+    )  # fmt: skip
     sweep.start()
     killed = None
     deadline = time.monotonic() + 60
     while killed is None and sweep.is_alive() and time.monotonic() < deadline:
-        busy = _ray_workers_running("run_task")  # a worker's title while it runs a task
+        busy = _ray_workers_running("run_task")
         if busy:
             killed = busy[0]
             os.kill(killed, signal.SIGKILL)
         time.sleep(0.005)
     sweep.join(120)
     assert killed is not None, "no worker was seen running a task"
-    assert status["rc"] == 0
-    assert _files(out) == _files(serial_sweep)
+    assert len(backend.task_stats) == 4  # every task came back ...
+    assert killed not in {t["pid"] for t in backend.task_stats}  # ... the killed one's retried
+    assert _block_files(out) == _block_files(serial_sweep)
+    assert len(_block_files(out)) == 4
+
+
+def test_a_ppo_sweep_on_ray_equals_the_serial_sweep(local_cluster, tmp_path):
+    """The PPO driver too: torch on one thread and 128 episodes at once in a worker,
+    its default threads and 256 at once here, the same outcomes."""
+    ppo = ["--driver", "ppo:agents/pretrained/corner", "--grid", "friction=0.5", "radius=30",
+           "--episodes", "100", "--paths", "0", "--no-progress"]  # fmt: skip
+    serial, on_ray = tmp_path / "serial", tmp_path / "ray"
+    assert loc_cli.main([*ppo, "--out", str(serial)]) == 0
+    assert loc_cli.main([*ppo, *RAY, "--out", str(on_ray)]) == 0
+    assert _files(on_ray) == _files(serial)
+    assert _header(on_ray)["run"]["tasks"] == 2
 
 
 @pytest.mark.parametrize("resume", ["ray", "serial"])

@@ -8,8 +8,9 @@ Nothing here imports Ray at module level: ``import tracked_env`` never needs it.
   e.g. ``ray://head:10001`` or ``head:6379``. Its nodes must have this package (same
   version) installed; results come back to the calling process, so the nodes need no
   shared file system.
-- **A local cluster** (no address): one node sized to the machine (``os.cpu_count()``
-  CPUs unless ``num_cpus`` says otherwise), no dashboard, usage statistics off, every
+- **A local cluster** (no address): a new one-node cluster (never a ``ray start``
+  cluster found on the machine) sized to the machine (Ray's CPU count unless
+  ``num_cpus`` says otherwise), no dashboard, usage statistics off, every
   listener on 127.0.0.1. Ray rewrites a loopback node address to a routable one and then
   binds every interface; the private setting ``RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0``
   keeps a single-node cluster on 127.0.0.1. It is undocumented, so
@@ -71,7 +72,8 @@ def worker_env() -> dict[str, str]:
 def connect(address: str | None = None, num_cpus: int | None = None):
     """The ``ray`` module, initialised: the running connection if there is one, else the
     cluster at ``address`` (or ``RAY_ADDRESS``), else a new loopback-only local cluster
-    with ``num_cpus`` CPUs (default: all of this machine's)."""
+    with ``num_cpus`` CPUs (default: all of this machine's). Raises ``ConnectionError``
+    when the cluster at ``address`` cannot be joined."""
     running = sys.modules.get("ray")
     if running is not None and running.is_initialized():
         return running
@@ -92,7 +94,8 @@ def connect(address: str | None = None, num_cpus: int | None = None):
     # address below must not be rewritten to a routable one either way.
     ray_constants.ENABLE_RAY_CLUSTER = False
     ray.init(
-        num_cpus=num_cpus or os.cpu_count() or 1,
+        address="local",  # a new cluster, never a `ray start` one found on this machine
+        num_cpus=num_cpus,  # None: Ray's count (it respects container CPU limits)
         include_dashboard=False,
         _node_ip_address=LOOPBACK,
         runtime_env=runtime_env,

@@ -95,9 +95,9 @@ class TaskStats(BaseCallback):
 
 
 class StopWhen(BaseCallback):
-    """Interrupts training (as Ctrl-C does: the run saves and can be resumed) at the end
-    of the first rollout after ``requested()`` returns True; how a run trained as a Ray
-    task is stopped (``train.seeds``)."""
+    """Interrupts training (as Ctrl-C does: the run saves and can be resumed) before the
+    first rollout after ``requested()`` returns True, so every rollout counted has been
+    trained on; how a run trained as a Ray task is stopped (``train.seeds``)."""
 
     def __init__(self, requested):
         super().__init__()
@@ -106,6 +106,6 @@ class StopWhen(BaseCallback):
     def _on_step(self) -> bool:
         return True
 
-    def _on_rollout_end(self) -> None:
+    def _on_rollout_start(self) -> None:
         if self.requested():
             raise KeyboardInterrupt

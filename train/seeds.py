@@ -4,12 +4,12 @@
 Seed ``N`` is the run ``python -m train.ppo ... --seed N --out DIR/seed<N>`` would make
 (the same files, the same model: ``config.yml`` records that command). With ``--backend
 serial`` the seeds train one after another here; with ``--backend ray`` each is a Ray
-task with one CPU (one torch and one numba thread), as many at once as the cluster has
-CPUs. A worker trains into a directory of its own and sends the finished run back, so
-the cluster's nodes need no shared file system; a worker that dies is retried from
-scratch (:data:`MAX_RETRIES`). Ctrl-C interrupts every run in flight: each saves its
-model, as a single run does, and comes back to ``DIR/seed<N>`` to be continued with
-``--resume DIR/seed<N>``.
+task reserving ``--threads`` CPUs (default one: one torch and one numba thread), as
+many at once as the cluster has CPUs. A worker trains into a directory of its own and
+sends the finished run back, so the cluster's nodes need no shared file system; a
+worker that dies is retried from scratch (:data:`MAX_RETRIES`). Ctrl-C interrupts every
+run in flight before its next rollout: each saves its model, as a single run does, and
+comes back to ``DIR/seed<N>`` to be continued with ``--resume DIR/seed<N>``.
 
 The seeds' final evaluations (the same seeded episodes for every seed) are summarised
 in ``DIR/seeds.md`` and ``DIR/seeds.json``: each seed's rates with their Wilson 95%
@@ -28,6 +28,7 @@ import statistics
 import sys
 import tarfile
 import tempfile
+import traceback
 from pathlib import Path
 
 from . import config_io
@@ -75,6 +76,8 @@ def seed_args(args: argparse.Namespace, seed: int, root: Path) -> argparse.Names
     one = copy.copy(args)
     one.seeds, one.backend, one.address = None, "serial", None
     one.seed, one.out = seed, root / f"seed{seed}"
+    if one.config is not None:  # a worker's working directory is not ours
+        one.config = Path(one.config).resolve()
     one.no_progress_bar = True  # several runs at once: one bar each would interleave
     return one
 
@@ -121,7 +124,7 @@ def run_seeds(args: argparse.Namespace, argv: list[str]) -> int:
 def train_seed(args: argparse.Namespace, command: str, flag=None) -> tuple[int, bytes, str]:
     """What a Ray worker runs: one seed trained in a fresh directory of its own, sent
     back as a tar archive (with its exit status and printed output). ``flag`` (a
-    :class:`StopFlag` actor) set stops the run after its rollout, saved."""
+    :class:`StopFlag` actor) set stops the run before its next rollout, saved."""
     from contextlib import redirect_stderr, redirect_stdout
 
     stop = None
@@ -143,6 +146,9 @@ def train_seed(args: argparse.Namespace, command: str, flag=None) -> tuple[int, 
                 status = run_one(one, command, stop)
         except KeyboardInterrupt:  # stopped before training started
             status = INTERRUPTED
+        except Exception:  # what the run saved (train() always saves) comes back too
+            log.write(traceback.format_exc())
+            status = 1
         buf = io.BytesIO()
         with tarfile.open(fileobj=buf, mode="w:gz") as tar:
             if one.out.exists():
@@ -174,9 +180,10 @@ def _on_ray(runs: dict, commands: dict, address: str | None) -> dict[int, int]:
     from tracked_env.cluster import cluster_cpus, connect
 
     ray = connect(address)
-    remote = ray.remote(num_cpus=1, max_retries=MAX_RETRIES)(train_seed)
+    threads = next(iter(runs.values())).threads  # torch and numba threads of every run
+    remote = ray.remote(num_cpus=threads, max_retries=MAX_RETRIES)(train_seed)
     flag = ray.remote(num_cpus=0)(StopFlag).remote()
-    print(f"{len(runs)} seeds on a Ray cluster of {cluster_cpus(ray)} CPUs, one CPU each")
+    print(f"{len(runs)} seeds on a Ray cluster of {cluster_cpus(ray)} CPUs, {threads} each")
     refs = {remote.remote(one, commands[n], flag): n for n, one in runs.items()}
     status: dict[int, int] = {}
 
@@ -184,7 +191,7 @@ def _on_ray(runs: dict, commands: dict, address: str | None) -> dict[int, int]:
         n = refs.pop(ref)
         try:
             code, data, log = ray.get(ref)
-        except (ray.exceptions.TaskCancelledError, ray.exceptions.RayTaskError) as e:
+        except ray.exceptions.RayError as e:  # the worker died past its retries, or its node
             print(f"---- seed {n}: {type(e).__name__}: {e}", file=sys.stderr)
             status[n] = INTERRUPTED if isinstance(e, ray.exceptions.TaskCancelledError) else 1
             return
@@ -200,13 +207,22 @@ def _on_ray(runs: dict, commands: dict, address: str | None) -> dict[int, int]:
             ready, _ = ray.wait(list(refs), num_returns=1, timeout=0.5)
             if ready:
                 collect(ready[0])
-    except KeyboardInterrupt:
-        print("\ninterrupted: stopping the runs in flight (each saves its model)", file=sys.stderr)
-        # Each run in flight stops after its rollout, saves what it learned and returns;
-        # the runs not started yet start, see the flag and return at once.
-        flag.set.remote()
-        for ref in list(refs):
-            collect(ref)
+    except KeyboardInterrupt as e:
+        signum = e.args[0] if e.args and isinstance(e.args[0], int) else signal.SIGINT
+        print("\ninterrupted: stopping the runs in flight (each saves its model); wait",
+              file=sys.stderr)  # fmt: skip
+        # Each run in flight stops before its next rollout, saves what it learned and
+        # returns; the runs not started yet see the flag and return at once. A second
+        # Ctrl-C must not abandon them: the signals are ignored until they are back.
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        try:
+            flag.set.remote()
+            for ref in list(refs):
+                collect(ref)
+        finally:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
+        status = {n: (128 + signum if c == INTERRUPTED else c) for n, c in status.items()}
     finally:
         signal.signal(signal.SIGTERM, previous)
     return status

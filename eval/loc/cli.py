@@ -144,6 +144,13 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return run(args, plan)
+    except _ray_errors() as e:  # a task failed past its retries: the finished blocks stay
+        print(
+            f"error: a Ray task failed ({type(e).__name__}): {e}\nthe finished blocks are "
+            f"saved in {args.out}; run the same command again to resume",
+            file=sys.stderr,
+        )
+        return 1
     except KeyboardInterrupt:
         print(
             f"\ninterrupted: the finished blocks are saved in {args.out}; run the same "
@@ -151,6 +158,12 @@ def main(argv: list[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 130
+
+
+def _ray_errors() -> tuple[type[BaseException], ...]:
+    """Ray's exceptions, if Ray is loaded (it is only when the Ray backend runs)."""
+    ray = sys.modules.get("ray")
+    return (ray.exceptions.RayError,) if ray is not None else ()
 
 
 @dataclass(frozen=True)
@@ -179,9 +192,12 @@ def check(args) -> Plan:
     if args.address and args.backend != "ray":
         raise ValueError(f"--address {args.address} needs --backend ray")
     if args.backend == "ray":
-        from tracked_env.cluster import import_ray
+        from tracked_env.cluster import connect
 
-        import_ray()  # named now, not after the checks: pip install 'tracked-env[ray]'
+        try:  # named now, before any file is written (RayUnavailable: no [ray] extra)
+            connect(args.address)
+        except ConnectionError as e:
+            raise ValueError(f"--backend ray: {e}") from None
     env_kwargs = parse_env_kwargs(args.env_kwargs)
     if args.set:
         grid, version = named_set(args.set)
