@@ -8,6 +8,7 @@ These are the *stochastic* training episodes; the deterministic policy that
 
 from __future__ import annotations
 
+import argparse
 import csv
 import sys
 from pathlib import Path
@@ -75,12 +76,11 @@ def plot(run: Path) -> Path:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = sys.argv[1:] if argv is None else argv
-    if len(args) != 1:
-        print("usage: python -m train.curve RUN_DIR", file=sys.stderr)
-        return 2
+    p = argparse.ArgumentParser(prog="python -m train.curve", description=__doc__.split("\n\n")[0])
+    p.add_argument("run", type=Path, metavar="RUN_DIR", help="a python -m train.ppo --out DIR")
+    args = p.parse_args(argv)
     try:
-        print(f"wrote {plot(Path(args[0]))}")
+        print(f"wrote {plot(args.run)}")
     except FileNotFoundError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
