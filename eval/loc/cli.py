@@ -12,6 +12,7 @@ plots to ``--out``; run again with the same command to resume an interrupted swe
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import platform
 import sys
@@ -24,7 +25,7 @@ import yaml
 
 import tracked_env  # noqa: F401  (registers the ids)
 from agents import load_driver, parse_spec
-from agents.ppo import run_config
+from agents.ppo import model_files, run_config
 from tracked_env.cluster import RayUnavailable
 from tracked_env.config import EnvConfig
 
@@ -63,6 +64,19 @@ def driver_env(spec: str, env: str | None) -> str:
         if trained:
             return trained
     return env or "CVRT-Corner-v0"
+
+
+def model_digest(spec: str) -> dict:
+    """A PPO driver's model and statistics, by content: a sweep resumed after the model
+    in ``ppo:DIR`` changed is refused instead of mixing two models' blocks."""
+    s = parse_spec(spec)
+    if s.kind != "ppo":
+        return {}
+    files = [f for f in model_files(s.path) if f is not None]
+    h = hashlib.sha256()
+    for f in files:
+        h.update(f.read_bytes())
+    return {"model_sha256": h.hexdigest()}
 
 
 def versions() -> dict:
@@ -216,7 +230,7 @@ def check(args) -> Plan:
         check_conditions(conditions, configs[d])
         env.close()
     definition = {
-        "drivers": [{"spec": d, "env_id": envs[d]} for d in drivers],
+        "drivers": [{"spec": d, "env_id": envs[d], **model_digest(d)} for d in drivers],
         "env_kwargs": env_kwargs,
         "seed": args.seed,
         "episodes": args.episodes,

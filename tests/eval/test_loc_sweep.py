@@ -219,3 +219,26 @@ def test_atomic_write_leaves_the_old_file_on_a_crash(tmp_path, monkeypatch):
         atomic_write(path, "new, half written\n")
     assert path.read_text() == "old\n"
     assert [p.name for p in tmp_path.iterdir()] == ["results.csv"]  # no temporary file
+
+
+def test_a_sweep_is_refused_once_its_ppo_model_changed(tmp_path, capsys):
+    """Blocks of two different models under one ppo:DIR spec must not mix."""
+    import shutil
+    from pathlib import Path
+
+    model = tmp_path / "model"
+    shutil.copytree(Path(__file__).resolve().parents[2] / "agents/pretrained/corner", model)
+    argv = ["--driver", f"ppo:{model}", "--grid", "friction=0.5", "--episodes", "2",
+            "--paths", "0", "--no-progress", *TIME_LIMIT]  # fmt: skip
+    argv += ["--out", str(tmp_path / "loc")]
+    assert main(argv) == 0
+    import torch
+    from stable_baselines3 import PPO
+
+    ppo = PPO.load(model / "model.zip", device="cpu")
+    with torch.no_grad():  # another model under the same path
+        next(ppo.policy.parameters()).add_(1e-6)
+    ppo.save(model / "model.zip")
+    capsys.readouterr()
+    assert main(argv) == 2
+    assert "another sweep" in capsys.readouterr().err

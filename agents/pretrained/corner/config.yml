@@ -1,13 +1,14 @@
 env_id: CVRT-Corner-v0
 env_kwargs:
-  reward_late: 3
+  reward_finish: 30
+  reward_late: 6
 seed: 0
 n_envs: 64
-timesteps: 2506752
-timesteps_requested: 2500000
+timesteps: 4005888
+timesteps_requested: 4000000
 hyperparams:
   n_envs: 64
-  n_timesteps: 2506752
+  n_timesteps: 4005888
   normalize: true
   policy: MlpPolicy
   learning_rate: lin_3e-4
@@ -37,24 +38,24 @@ eval:
   results:
     ppo:
       episodes: 500
-      successes: 451
-      success_rate: 0.902
+      successes: 407
+      success_rate: 0.814
       success_ci:
-      - 0.8727939491335183
-      - 0.9250760811353939
-      losses_of_control: 49
-      loc_rate: 0.098
+      - 0.7775459059402153
+      - 0.8456660082499298
+      losses_of_control: 93
+      loc_rate: 0.186
       loc_ci:
-      - 0.07492391886460623
-      - 0.12720605086648182
+      - 0.1543339917500702
+      - 0.22245409405978459
       by_kind:
         numerical: 0
-        rollover: 0
-        spin_out: 0
-        road_departure: 49
+        rollover: 2
+        spin_out: 1
+        road_departure: 90
       truncated: 0
-      mean_speed: 6.0239941252759275
-      mean_time_s: 13.084599999999977
+      mean_speed: 7.69867768173874
+      mean_time_s: 9.859199999999982
     path:
       episodes: 500
       successes: 338
@@ -77,13 +78,13 @@ eval:
       mean_time_s: 10.123799999999989
 run:
   status: finished
-  num_timesteps: 2506752
-  train_wall_time_s: 186.54
+  num_timesteps: 4005888
+  train_wall_time_s: 224.08
   segments:
   - - 0
-    - 2506752
-    - 186.54
-  started_utc: '2026-12-15T00:52:45.471608+00:00'
+    - 4005888
+    - 224.08
+  started_utc: '2026-12-15T01:57:48.723542+00:00'
   versions:
     python: 3.11.7
     numpy: 2.4.6
@@ -92,6 +93,7 @@ run:
     stable-baselines3: 2.9.2
     torch: 2.13.0+cpu
     tracked-env: 0.1.0
-  command: python -m train.ppo --env CVRT-Corner-v0 --timesteps 2500000 --env-kwargs
-    reward_late=3 --out runs/corner-k --eval-episodes 500 --no-progress-bar
-  steps_per_s: 13438.1
+  command: python -m train.ppo --env CVRT-Corner-v0 --timesteps 4000000 --env-kwargs
+    reward_finish=30 reward_late=6 --out /tmp/exp/B --eval-episodes 500 --eval-seed
+    1000003 --no-progress-bar
+  steps_per_s: 17877.0
