@@ -551,8 +551,11 @@ class RewardConfig:
     progress: float = 1.0  # per second of progress at the pace: min(ds, v_t dt) / v_t
     lateral: float = 0.5  # per second at the road edge: -w (e / half width)^2 dt
     loss_of_control: float = 20.0  # one-off penalty (and the finish is forfeit)
-    finish: float = 60.0  # one-off bonus for reaching the end in control
-    late: float = 1.0  # per second behind the pace at the finish (never more than finish)
+    # finish and late: chosen with PPO on CVRT-Corner-v0 (agents/pretrained/corner). With
+    # 60 and 1/s, or 3 or 8/s, a learned driver settled on about 6 m/s whatever the pace;
+    # with 30 and 6/s, time counts against finishing and it holds the pace where it can.
+    finish: float = 30.0  # one-off bonus for reaching the end in control
+    late: float = 6.0  # per second behind the pace at the finish (never more than finish)
 
     def __post_init__(self) -> None:
         _check_fields(self, "reward")
