@@ -385,6 +385,13 @@ SETTINGS: tuple[Setting, ...] = (
         "reward per second of progress at the pace, min(ds, v_t dt) / v_t",
     ),
     Setting(
+        "reward_overspeed",
+        "reward",
+        "overspeed",
+        Number(0.0, 1e6),
+        "penalty per second above the pace, per unit of excess: -w max(0, ds/(v_t dt) - 1) dt",
+    ),
+    Setting(
         "reward_lateral",
         "reward",
         "lateral",
@@ -549,6 +556,7 @@ class RewardConfig:
 
     pace: float = 0.0  # per second lost against the pace: -(1 - min(ds, v_t dt)/(v_t dt)) dt
     progress: float = 1.0  # per second of progress at the pace: min(ds, v_t dt) / v_t
+    overspeed: float = 0.0  # per second above the pace: -w max(0, ds / (v_t dt) - 1) dt
     lateral: float = 0.5  # per second at the road edge: -w (e / half width)^2 dt
     loss_of_control: float = 20.0  # one-off penalty (and the finish is forfeit)
     # finish and late: chosen with PPO on CVRT-Corner-v0 (agents/pretrained/corner). With

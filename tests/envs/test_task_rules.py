@@ -138,6 +138,7 @@ def test_reward_terms_by_hand():
     assert set(t.as_info()) == {
         "reward_pace",
         "reward_progress",
+        "reward_overspeed",
         "reward_lateral",
         "reward_loss_of_control",
         "reward_finish",
@@ -168,6 +169,11 @@ def test_progress_is_capped_at_the_pace_and_reversing_loses_it():
     paced = make_config("tracks", reward_pace=1.0)
     t = reward_terms(gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), done, -np.ones(3), paced)
     np.testing.assert_allclose(t.pace, [0.0, -0.05, -0.2], rtol=1e-12)
+    np.testing.assert_array_equal(t.overspeed, [0.0, 0.0, 0.0])  # off by default
+    # overspeed: w_o 4 charges 1.5x the pace 4 * 0.5 * dt, nothing at or below it
+    fast = make_config("tracks", reward_overspeed=4.0)
+    t = reward_terms(gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), done, -np.ones(3), fast)
+    np.testing.assert_allclose(t.overspeed, [-0.2, 0.0, 0.0], rtol=1e-12)
 
 
 # ---------------------------------------------------------------- outcome

@@ -9,6 +9,9 @@ the course length:
 - ``reward_progress`` = ``w_p * min(ds, v_t dt) / v_t``: progress in seconds of the
   pace (a whole course is worth ``w_p L / v_t`` however fast it is driven; metres
   beyond the pace earn nothing, reversing loses what it undoes);
+- ``reward_overspeed`` = ``-w_o * max(0, ds / (v_t dt) - 1) * dt``: driving faster than
+  the pace asks, per second and per unit of excess (1.5 times the pace for a second
+  costs ``w_o / 2``): the pace is the one a study asks about, not a minimum;
 - ``reward_lateral`` = ``-w_l * (e / half width)^2 * dt``: off-centre, per second
   (zero on open ground, which has no centreline);
 - ``reward_loss_of_control`` = ``-w_c`` on the episode's first loss of control only;
@@ -38,6 +41,7 @@ from ..config import EnvConfig
 REWARD_TERMS = (
     "reward_pace",
     "reward_progress",
+    "reward_overspeed",
     "reward_lateral",
     "reward_loss_of_control",
     "reward_finish",
@@ -50,6 +54,7 @@ class RewardTerms(NamedTuple):
 
     pace: np.ndarray
     progress: np.ndarray
+    overspeed: np.ndarray
     lateral: np.ndarray
     loss_of_control: np.ndarray
     finish: np.ndarray
@@ -100,6 +105,7 @@ def reward_terms(
     return RewardTerms(
         pace=-rw.pace * (1.0 - kept) * cfg.control_dt,
         progress=rw.progress * np.minimum(progress_gain, at_pace) / target_speed,
+        overspeed=-rw.overspeed * np.maximum(progress_gain / at_pace - 1.0, 0.0) * cfg.control_dt,
         lateral=lateral,
         loss_of_control=-rw.loss_of_control * first_loss,
         finish=rw.finish * finished,
