@@ -82,6 +82,7 @@ def test_sweep_on_ray_equals_the_serial_sweep(local_cluster, serial_sweep, tmp_p
     run = _header(out)["run"]
     assert run["backend"] == "ray" and run["tasks"] == 4 and run["workers"] == 2
     assert run["worker_numba_threads"] == [1]  # one numba thread per worker
+    assert run["worker_kernel_compiles"] == 0  # the kernels came from numba's cache
     assert _header(serial_sweep)["run"]["backend"] == "serial"
 
 

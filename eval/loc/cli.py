@@ -287,6 +287,8 @@ def run(args, plan: Plan) -> int:
             stats["workers"] = st["workers"]
             threads = set(stats.get("worker_numba_threads", [])) | set(st["worker_numba_threads"])
             stats["worker_numba_threads"] = sorted(threads)
+            compiles = max(stats.get("worker_kernel_compiles", 0), st["worker_kernel_compiles"])
+            stats["worker_kernel_compiles"] = compiles
         on = f" as {st['tasks']} Ray tasks on {st['workers']} CPUs" if "tasks" in st else ""
         print(
             f"{d} on {envs[d]}: {st['episodes_run']} episodes run{on} in {st['wall_s']:.1f} s "

@@ -60,14 +60,23 @@ def tasks_of(todo: list[Block], task_episodes: int) -> list[list[Block]]:
 
 
 def run_task(driver: str, env_id: str, env_kwargs: dict, jobs: list, slots: int):
-    """What a worker runs: the outcomes of ``jobs`` in order, and where and how fast."""
+    """What a worker runs: the outcomes of ``jobs`` in order, and where and how fast,
+    with its numba threads and how often this worker process compiled the batch
+    kernels instead of loading them from numba's cache (0 when the cache is shared)."""
     import numba
+
+    from tracked_env.physics import kernel
 
     t0 = time.perf_counter()
     outcomes = run_jobs(driver, env_id, jobs, env_kwargs, slots)
+    compiled = sum(
+        sum(k.stats.cache_misses.values())
+        for k in (kernel.advance_batch_parallel, kernel.advance_batch_serial)
+    )
     return outcomes, {
         "pid": os.getpid(),
         "numba_threads": numba.get_num_threads(),
+        "kernel_compiles": compiled,
         "wall_s": time.perf_counter() - t0,
     }
 
@@ -132,4 +141,6 @@ class RayBackend:
             "workers": cluster_cpus(ray),
             "task_wall_s_mean": sum(walls) / len(walls) if walls else 0.0,
             "worker_numba_threads": sorted({t["numba_threads"] for t in self.task_stats[mine:]}),
+            # per worker process, the most compiles any of its tasks saw (0: all cached)
+            "worker_kernel_compiles": max(t["kernel_compiles"] for t in self.task_stats[mine:]),
         }
