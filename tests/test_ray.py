@@ -289,8 +289,14 @@ def test_local_cluster_listens_on_loopback_only(local_cluster):
     assert not exposed, f"listening beyond loopback: {exposed}"
 
 
+def _worker_env(name: str) -> str | None:
+    return os.environ.get(name)
+
+
 def test_local_cluster_has_usage_statistics_off(local_cluster):
     assert os.environ["RAY_USAGE_STATS_ENABLED"] == "0"
+    remote = local_cluster.remote(_worker_env)
+    assert local_cluster.get(remote.remote("RAY_USAGE_STATS_ENABLED")) == "0"  # the workers too
     from ray._common.usage import usage_lib  # private; the env setting above is the contract
 
     assert not usage_lib.usage_stats_enabled()
