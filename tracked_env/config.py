@@ -559,11 +559,15 @@ class RewardConfig:
     overspeed: float = 0.0  # per second above the pace: -w max(0, ds / (v_t dt) - 1) dt
     lateral: float = 0.5  # per second at the road edge: -w (e / half width)^2 dt
     loss_of_control: float = 20.0  # one-off penalty (and the finish is forfeit)
-    # finish and late: chosen with PPO on CVRT-Corner-v0 (agents/pretrained/corner). With
-    # 60 and 1/s, or 3 or 8/s, a learned driver settled on about 6 m/s whatever the pace;
-    # with 30 and 6/s, time counts against finishing and it holds the pace where it can.
-    finish: float = 30.0  # one-off bonus for reaching the end in control
-    late: float = 6.0  # per second behind the pace at the finish (never more than finish)
+    # finish and late: chosen with PPO (4M steps, 500 evaluation episodes; the figures
+    # are in the README's shipped baselines). At 60 and 1/s the corner policy settled
+    # on about 6 m/s whatever the pace (80% of the path driver's speed). At 30 and 6/s
+    # it held the pace (103%), but the gear policy turned reckless (32% success at
+    # 141% of the gear driver's speed). At 45 and 3/s the gear policy is the best
+    # tried (74% success, 115%) and the corner one keeps 89%; the shipped corner
+    # policy was trained with 30 and 6/s.
+    finish: float = 45.0  # one-off bonus for reaching the end in control
+    late: float = 3.0  # per second behind the pace at the finish (never more than finish)
 
     def __post_init__(self) -> None:
         _check_fields(self, "reward")

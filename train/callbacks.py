@@ -14,7 +14,8 @@ rollout, and records at the rollout's end, under ``task/``:
   task names them; nothing here depends on which exist).
 
 These are statistics of the *stochastic* training policy; the deterministic policy the
-final evaluation runs does better.
+final evaluation runs can differ either way (on the shipped models: about the same for
+``corner``, much worse for ``gear``, whose sampled steer duty-cycles; see the README).
 """
 
 from __future__ import annotations

@@ -3,7 +3,8 @@ its Monitor CSVs (``train_<start>.monitor.csv``): episode return, success and
 loss-of-control rates (rolling over 2,000 episodes) against training steps.
 
 These are the *stochastic* training episodes; the deterministic policy that
-``agents.evaluate`` drives does better (the README gives both for the shipped models).
+``agents.evaluate`` drives can differ either way (the README gives both for the
+shipped models).
 """
 
 from __future__ import annotations

@@ -99,7 +99,7 @@ def test_stopping_scores_less_than_finishing():
             assert info["is_success"]
         if name == "crash":
             assert info["loss_of_control"] is not None
-    # finishing near the pace: the course's pace-seconds plus the 30 finish bonus less a
+    # finishing near the pace: the course's pace-seconds plus the 45 finish bonus less a
     # little lateness; stopping keeps only the progress made while the belts slowed (a
     # few metres: about a second of the pace); a crash forfeits the finish and costs 20
-    assert returns["finish"] > 30.0 > 2.0 > returns["stop"] > 0.0 > returns["crash"], returns
+    assert returns["finish"] > 45.0 > 2.0 > returns["stop"] > 0.0 > returns["crash"], returns

@@ -117,7 +117,7 @@ def test_reward_terms_by_hand():
     """Progress in seconds of the pace, min(ds, v_t dt) / v_t with w_p 1: 2 m gained at
     20 m/s is 0.1 s, nothing gained is 0, 3 m at 10 m/s (1 m a step asked) is capped at
     0.1 s; -0.5 (e/half width)^2 dt at e = half width, dt 0.1 s; -20 on the first loss;
-    +30 on the finish, less 6 per second late (4 s late: -24; late is charged only on
+    +45 on the finish, less 3 per second late (4 s late: -12; late is charged only on
     the finish step); the reward is their sum."""
     t = reward_terms(
         progress_gain=np.array([2.0, 0.0, 3.0]),
@@ -131,9 +131,9 @@ def test_reward_terms_by_hand():
     np.testing.assert_allclose(t.progress, [0.1, 0.0, 0.1], rtol=1e-15)
     np.testing.assert_allclose(t.lateral, [0.0, -0.05, -0.0125], rtol=1e-15)
     np.testing.assert_array_equal(t.loss_of_control, [0.0, -20.0, 0.0])
-    np.testing.assert_array_equal(t.finish, [0.0, 0.0, 30.0])
-    np.testing.assert_array_equal(t.late, [0.0, 0.0, -24.0])
-    np.testing.assert_allclose(t.total(), [0.1, -20.05, 6.0875], rtol=1e-14)
+    np.testing.assert_array_equal(t.finish, [0.0, 0.0, 45.0])
+    np.testing.assert_array_equal(t.late, [0.0, 0.0, -12.0])
+    np.testing.assert_allclose(t.total(), [0.1, -20.05, 33.0875], rtol=1e-14)
     np.testing.assert_array_equal(t.pace, [0.0, 0.0, 0.0])  # off by default
     assert set(t.as_info()) == {
         "reward_pace",
@@ -160,11 +160,11 @@ def test_progress_is_capped_at_the_pace_and_reversing_loses_it():
     t = reward_terms(gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), done, -np.ones(3), cfg)
     np.testing.assert_allclose(t.progress, [0.1, 0.05, -0.1], rtol=1e-12)
     np.testing.assert_array_equal(t.late, [0.0, 0.0, 0.0])
-    # lateness is capped at the finish bonus (30): 100 s late at 6/s costs 30, not 600
+    # lateness is capped at the finish bonus (45): 100 s late at 3/s costs 45, not 300
     t = reward_terms(
         gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), done, np.full(3, 100.0), cfg
     )
-    np.testing.assert_array_equal(t.late, [-30.0, 0.0, 0.0])
+    np.testing.assert_array_equal(t.late, [-45.0, 0.0, 0.0])
     # the dense form: w_t 1/s loses nothing at the pace, half of dt at half, 2 dt reversing
     paced = make_config("tracks", reward_pace=1.0)
     t = reward_terms(gain, np.full(3, v), np.zeros(3), np.zeros(3, bool), done, -np.ones(3), paced)

@@ -21,8 +21,8 @@ the course length:
 
 The reward is their sum, in that order. There is no cost per step of living, so
 ending an episode early is never a way out. The trade-off, with the defaults (w_p 1,
-w_f 30, w_late 6/s, w_c 20): finishing at the pace scores ``L / v_t + 30``; every
-second behind it costs 6, so a corner taken slower costs time; finishing however late
+w_f 45, w_late 3/s, w_c 20): finishing at the pace scores ``L / v_t + 45``; every
+second behind it costs 3, so a corner taken slower costs time; finishing however late
 scores at least ``L / v_t`` (the charge stops at the bonus), at least what stopping
 short of the end scores, so stopping is never better than finishing; a loss of
 control forfeits the finish and costs 20 more, worse than any slowness and worse than

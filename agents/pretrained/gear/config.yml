@@ -1,5 +1,7 @@
 env_id: CVRT-CornerGear-v0
-env_kwargs: {}
+env_kwargs:
+  reward_finish: 45
+  reward_late: 3
 seed: 0
 n_envs: 64
 timesteps: 4005888
@@ -34,24 +36,24 @@ eval:
   results:
     ppo:
       episodes: 500
-      successes: 305
-      success_rate: 0.61
+      successes: 370
+      success_rate: 0.74
       success_ci:
-      - 0.566563975499563
-      - 0.6517586695988955
-      losses_of_control: 195
-      loc_rate: 0.39
+      - 0.6998260397638378
+      - 0.7765142768146172
+      losses_of_control: 130
+      loc_rate: 0.26
       loc_ci:
-      - 0.3482413304011046
-      - 0.43343602450043706
+      - 0.22348572318538285
+      - 0.3001739602361623
       by_kind:
         numerical: 0
-        rollover: 3
-        spin_out: 31
-        road_departure: 161
+        rollover: 1
+        spin_out: 28
+        road_departure: 101
       truncated: 0
-      mean_speed: 8.562863076599184
-      mean_time_s: 7.690199999999989
+      mean_speed: 8.414323515188663
+      mean_time_s: 8.416799999999986
     gear:
       episodes: 500
       successes: 276
@@ -75,12 +77,12 @@ eval:
 run:
   status: finished
   num_timesteps: 4005888
-  train_wall_time_s: 594.0
+  train_wall_time_s: 295.72
   segments:
   - - 0
     - 4005888
-    - 594.0
-  started_utc: '2026-12-15T00:44:05.500050+00:00'
+    - 295.72
+  started_utc: '2026-12-15T02:36:16.713533+00:00'
   versions:
     python: 3.11.7
     numpy: 2.4.6
@@ -89,6 +91,7 @@ run:
     stable-baselines3: 2.9.2
     torch: 2.13.0+cpu
     tracked-env: 0.1.0
-  command: python -m train.ppo --env CVRT-CornerGear-v0 --timesteps 4000000 --out
-    runs/gear-j --eval-episodes 500 --no-progress-bar
-  steps_per_s: 6743.9
+  command: python -m train.ppo --env CVRT-CornerGear-v0 --timesteps 4000000 --env-kwargs
+    reward_finish=45 reward_late=3 --out /tmp/exp/I --eval-episodes 500 --eval-seed
+    1000003 --no-progress-bar
+  steps_per_s: 13546.2
