@@ -96,6 +96,13 @@ def run_seeds(args: argparse.Namespace, argv: list[str]) -> int:
     root = args.out or Path("runs") / f"{args.env or DEFAULT_ENV}-seeds"
     if args.backend == "serial" and args.address:
         raise UsageError(f"--address {args.address} needs --backend ray")
+    if args.backend == "ray":
+        from tracked_env.cluster import RayUnavailable, import_ray
+
+        try:
+            import_ray()
+        except RayUnavailable as e:
+            raise UsageError(str(e)) from None
     runs = {n: seed_args(args, n, root) for n in seeds}
     for one in runs.values():
         resolve(one)  # every seed's settings checked before anything trains

@@ -130,3 +130,11 @@ def test_seeds_one_after_another_are_the_single_runs_and_summarised(tmp_path, sm
     rates = [summary["per_seed"][s]["eval"]["results"]["ppo"]["loc_rate"] for s in ("0", "1")]
     assert summary["ppo_over_seeds"]["loc_rate"]["mean"] == pytest.approx(sum(rates) / 2)
     assert summary["ppo_over_seeds"]["loc_rate"]["max"] == max(rates)
+
+
+def test_seeds_on_ray_without_ray_is_a_usage_error(tmp_path, small_config, monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # import ray -> ImportError
+    with pytest.raises(UsageError, match=r"pip install 'tracked-env\[ray\]'"):
+        main(["--config", str(small_config), "--seeds", "0,1", "--backend", "ray",
+              "--out", str(tmp_path / "s")])  # fmt: skip
+    assert not (tmp_path / "s").exists()
