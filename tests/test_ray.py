@@ -185,16 +185,9 @@ def _same(a: dict, b: dict) -> bool:
 
 @pytest.fixture(scope="module")
 def small_hyperparams(tmp_path_factory) -> Path:
-    import yaml
+    from .train.conftest import write_small_config
 
-    from train.settings import DEFAULT_CONFIG
-
-    data = read_yaml(DEFAULT_CONFIG)
-    for entry in data.values():
-        entry.update(n_envs=8, n_steps=64, batch_size=256, n_epochs=2)
-    path = tmp_path_factory.mktemp("hp") / "small.yml"
-    path.write_text(yaml.safe_dump(data))
-    return path
+    return write_small_config(tmp_path_factory.mktemp("hp") / "small.yml")
 
 
 def test_each_seed_on_ray_is_the_serial_run_of_that_seed(

@@ -13,7 +13,8 @@ from collections.abc import Mapping, Sequence
 CLASSICAL = {"CVRT-Corner-v0": "path", "CVRT-CornerGear-v0": "gear"}
 
 
-def _rate(rate: float, ci: Sequence[float]) -> str:
+def rate_ci(rate: float, ci: Sequence[float]) -> str:
+    """``0.812 [0.776, 0.844]``: a rate and its interval."""
     return f"{rate:.3f} [{ci[0]:.3f}, {ci[1]:.3f}]"
 
 
@@ -45,8 +46,8 @@ def table(results: Mapping[str, Mapping], env_id: str, seed: int) -> str:
     ]
     for name, r in rows:
         lines.append(
-            f"| {name} | {_rate(r['success_rate'], r['success_ci'])} "
-            f"| {_rate(r['loc_rate'], r['loc_ci'])} | {_kinds(r['by_kind'])} "
+            f"| {name} | {rate_ci(r['success_rate'], r['success_ci'])} "
+            f"| {rate_ci(r['loc_rate'], r['loc_ci'])} | {_kinds(r['by_kind'])} "
             f"| {r['mean_speed']:.2f} m/s | {r['mean_time_s']:.1f} s |"
         )
     first, a = rows[0]

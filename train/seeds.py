@@ -33,6 +33,7 @@ from pathlib import Path
 
 from . import config_io
 from .ppo import INTERRUPTED, _raise_on_sigterm, run_one
+from .report import rate_ci
 from .settings import CONFIG, DEFAULT_ENV, UsageError, resolve
 
 #: Ray retries of a seed whose worker died (each retry trains from scratch)
@@ -265,8 +266,8 @@ def summarise(root: Path, seeds: list[int], status: dict[int, int]) -> str:
         run = r["run"] or {}
         ppo = (r["eval"] or {}).get("results", {}).get("ppo")
         rates = (
-            f"{_ci(ppo['success_rate'], ppo['success_ci'])} | {_ci(ppo['loc_rate'], ppo['loc_ci'])}"
-            f" | {ppo['mean_speed']:.2f} m/s"
+            f"{rate_ci(ppo['success_rate'], ppo['success_ci'])} "
+            f"| {rate_ci(ppo['loc_rate'], ppo['loc_ci'])} | {ppo['mean_speed']:.2f} m/s"
             if ppo
             else "- | - | -"
         )
@@ -291,18 +292,14 @@ def summarise(root: Path, seeds: list[int], status: dict[int, int]) -> str:
             summary[name] = c
             lines.append(
                 f"The {name} driver on the same episodes: success rate "
-                f"{_ci(c['success_rate'], c['success_ci'])}, loss-of-control rate "
-                f"{_ci(c['loc_rate'], c['loc_ci'])}, mean speed {c['mean_speed']:.2f} m/s."
+                f"{rate_ci(c['success_rate'], c['success_ci'])}, loss-of-control rate "
+                f"{rate_ci(c['loc_rate'], c['loc_ci'])}, mean speed {c['mean_speed']:.2f} m/s."
             )
     text = "\n".join(lines)
     root.mkdir(parents=True, exist_ok=True)
     (root / "seeds.md").write_text(text + "\n")
     (root / "seeds.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
     return text
-
-
-def _ci(rate: float, ci) -> str:
-    return f"{rate:.3f} [{ci[0]:.3f}, {ci[1]:.3f}]"
 
 
 def _agg(a: dict) -> str:

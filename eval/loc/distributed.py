@@ -91,10 +91,6 @@ class RayBackend:
     num_cpus: int | None = None  # a new local cluster's size (default: the machine's)
     task_stats: list[dict] = field(default_factory=list)  # per finished task, this run
 
-    def __post_init__(self):
-        if self.task_episodes < 1:
-            raise ValueError(f"--task-episodes must be >= 1, got {self.task_episodes}")
-
     def run(
         self,
         env_id: str,
@@ -113,23 +109,22 @@ class RayBackend:
         kwargs_ref = ray.put(dict(env_kwargs))
         out: dict = {}
         mine = len(self.task_stats)  # this run's stats start here
-        t0 = time.perf_counter()
         for blocks in tasks:
             jobs = [j for b in blocks for j in jobs_of(b)]
             n = min(slots, TASK_SLOTS, len(jobs))
             ref = remote.remote(blocks[0].driver, env_id, kwargs_ref, jobs, n)
-            out[ref] = (blocks, time.perf_counter())
+            out[ref] = blocks
         try:
             while out:
                 ready, _ = ray.wait(list(out), num_returns=1)
-                blocks, submitted = out.pop(ready[0])
+                blocks = out.pop(ready[0])
                 outcomes, meta = ray.get(ready[0])
                 k = 0
                 for b in blocks:
                     block_done(b, outcomes[k : k + b.count])
                     k += b.count
                 tick(k)
-                self.task_stats.append({**meta, "episodes": k, "done_s": time.perf_counter() - t0})
+                self.task_stats.append({**meta, "episodes": k})
         except BaseException:
             for ref in out:
                 ray.cancel(ref, force=True)

@@ -19,15 +19,19 @@ N_ENVS, N_STEPS = 8, 64
 ROLLOUT = N_ENVS * N_STEPS
 
 
-@pytest.fixture
-def small_config(tmp_path) -> Path:
-    """The shipped file with small rollouts and minibatches (same keys and conventions)."""
+def write_small_config(path: Path) -> Path:
+    """The shipped file with small rollouts and minibatches (same keys and conventions),
+    written to ``path``."""
     data = read_yaml(DEFAULT_CONFIG)
     for entry in data.values():
         entry.update(n_envs=N_ENVS, n_steps=N_STEPS, batch_size=256, n_epochs=2)
-    path = tmp_path / "small.yml"
     path.write_text(yaml.safe_dump(data))
     return path
+
+
+@pytest.fixture
+def small_config(tmp_path) -> Path:
+    return write_small_config(tmp_path / "small.yml")
 
 
 def _stand_in_evaluate(spec, env_id, episodes, seed, env_kwargs=None):
