@@ -65,7 +65,9 @@ def run_vector() -> dict[str, np.ndarray]:
     """The vector case: obs (T+1, N, D), reward and terminated (T, N)."""
     from agents import load_driver
 
-    env = gym.make_vec("CVRT-Corner-v0", num_envs=VECTOR_ENVS, vectorization_mode="vector_entry_point")
+    env = gym.make_vec(
+        "CVRT-Corner-v0", num_envs=VECTOR_ENVS, vectorization_mode="vector_entry_point"
+    )
     obs, _ = env.reset(seed=7)
     pilot = load_driver("path", env.unwrapped)
     rows = {"obs": [obs], "reward": [], "terminated": []}
