@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from .courses import LAYOUTS, PRESETS, Piece, corner_pieces, lane_change_pieces, parse_pieces
 from .physics import FrictionMap, VehicleParams, gear_table, substeps_per_step, validate
 from .physics.friction import MU_MAX
 
@@ -30,6 +31,9 @@ Range = tuple[float, float]
 
 SCENARIOS = ("uniform", "patch", "split", "step")
 ACTION_MODES = ("tracks", "gear")
+#: course kinds: the corner, open ground, the double lane change, the presets, and
+#: ``"custom"`` (a list of pieces)
+COURSE_NAMES = ("corner", "open", "lane_change", *PRESETS)
 #: default relative weights of the scenarios, in SCENARIOS order
 DEFAULT_WEIGHTS = (0.4, 0.2, 0.2, 0.2)
 DIRECTIONS = {"left": 1, "right": -1, "random": 0, 1: 1, -1: -1, 0: 0}
@@ -167,6 +171,17 @@ class Choice:
 
 
 @dataclass(frozen=True)
+class ActionMode:
+    """``'tracks'`` or ``'gear'``; ``None`` in a config: the env id's."""
+
+    def __call__(self, name: str, value: Any) -> str | None:
+        return None if value is None else Choice(ACTION_MODES)(name, value)
+
+    def describe(self) -> str:
+        return " / ".join(f"`{v!r}`" for v in ACTION_MODES)
+
+
+@dataclass(frozen=True)
 class Direction:
     """``'left'`` / +1, ``'right'`` / -1, ``'random'`` / 0 -> +1, -1, 0."""
 
@@ -271,14 +286,46 @@ class Setting:
         return self.parser(self.name, value)
 
 
+@dataclass(frozen=True)
+class CourseSpec:
+    """``course``: ``'corner'``, ``'open'``, a preset name, or a list of pieces (mappings
+    or :class:`~tracked_env.courses.Piece`); -> the course section built on ``base``."""
+
+    def __call__(self, name: str, value: Any, base: CourseConfig) -> CourseConfig:
+        if isinstance(value, str):
+            if value not in COURSE_NAMES:
+                raise ValueError(f"unknown {name} {value!r}; choose from {list(COURSE_NAMES)}")
+            return replace(base, kind=value, pieces=())
+        try:
+            pieces = parse_pieces(value)
+        except ValueError as e:
+            raise ValueError(f"{name}: {e}") from None
+        return replace(base, kind="custom", pieces=pieces)
+
+    def describe(self) -> str:
+        return (
+            "`'corner'`, `'open'`, `'lane_change'`, a preset ("
+            + ", ".join(f"`'{p}'`" for p in PRESETS)
+            + "), or a list of pieces"
+        )
+
+
 SETTINGS: tuple[Setting, ...] = (
     # course
     Setting(
         "course",
         "course",
-        "kind",
-        Choice(("corner", "open")),
-        "`'open'`: unbounded flat ground, no road",
+        None,
+        CourseSpec(),
+        "the course: `'open'` is unbounded flat ground, no road; presets and pieces:"
+        " the courses section of the README",
+    ),
+    Setting(
+        "layout",
+        "course",
+        "layout",
+        Choice(tuple(LAYOUTS)),
+        "the double lane change's layout (`course='lane_change'`)",
     ),
     Setting(
         "approach_length",
@@ -369,6 +416,13 @@ SETTINGS: tuple[Setting, ...] = (
         Flag(),
         "end the episode at a loss of control (a numerical failure always does)",
     ),
+    Setting(
+        "terminate_on_cone_strike",
+        "events",
+        "terminate_on_cone_strike",
+        Flag(),
+        "end the episode when the footprint strikes a cone (courses with gates)",
+    ),
     # reward
     Setting(
         "reward_pace",
@@ -418,6 +472,13 @@ SETTINGS: tuple[Setting, ...] = (
         "late",
         Number(0.0, 1e6),
         "penalty per second behind the pace at the finish",
+    ),
+    Setting(
+        "reward_cone_strike",
+        "reward",
+        "cone_strike",
+        Number(0.0, 1e6),
+        "one-off penalty at the first cone strike (the finish is forfeit too)",
     ),
     # top level
     Setting(
@@ -473,6 +534,14 @@ SETTINGS: tuple[Setting, ...] = (
         "third_gear_ratio", None, "third_gear_ratio", ThirdGearRatio(), "third gear's steer ratio"
     ),
     Setting("vehicle_params", None, "vehicle", Vehicle(), "the vehicle's physical parameters"),
+    Setting(
+        "action_mode",
+        None,
+        "action_mode",
+        ActionMode(),
+        "the controls: `'tracks'` (two belt speeds) or `'gear'` (gear, steer, throttle);"
+        " default: the env id's",
+    ),
 )
 SETTINGS_BY_NAME = {s.name: s for s in SETTINGS}
 #: Every constructor kwarg besides ``config`` and ``render_mode``.
@@ -491,18 +560,43 @@ def _check_fields(obj: Any, section: str | None) -> None:
 
 @dataclass(frozen=True)
 class CourseConfig:
-    """Road geometry; radius, angle and direction are sampled per episode."""
+    """Road geometry; radius, angle and direction are sampled per episode.
 
-    kind: str = "corner"  # "corner", or "open": unbounded flat ground, no road
+    ``kind``: ``"corner"`` (approach, one corner, exit: the fields below), ``"open"``
+    (unbounded flat ground, no road), ``"lane_change"`` (the double lane change of
+    ``layout``), a preset of :data:`~tracked_env.courses.PRESETS`, or ``"custom"``
+    (``pieces``). Arcs of presets and pieces draw from ``corner_radius`` and
+    ``corner_angle`` unless they give their own.
+    """
+
+    kind: str = "corner"
     approach_length: float = 20.0  # [m] straight before the corner
     exit_length: float = 25.0  # [m] straight after it; its end is the finish
-    road_width: float = 7.0  # [m] (the hull is 2.6 m x ~2.2 m)
+    road_width: float = 7.0  # [m] (the hull is 4.79 m x 2.2 m)
     corner_radius: Range = (8.0, 40.0)  # [m] of the centreline: tight to open
     corner_angle: Range = (math.pi / 4, 2 * math.pi / 3)  # [rad] heading change
     corner_direction: int = 0  # +1 left, -1 right, 0 random
+    pieces: tuple[Piece, ...] = ()  # kind "custom" (a preset's are filled in)
+    layout: str = "iso3888-1"  # kind "lane_change": "iso3888-1" or "iso3888-2"
 
     def __post_init__(self) -> None:
+        if self.kind not in (*COURSE_NAMES, "custom"):
+            raise ValueError(f"unknown course {self.kind!r}; choose from {list(COURSE_NAMES)}")
         _check_fields(self, "course")
+        if self.kind in PRESETS and not self.pieces:
+            object.__setattr__(self, "pieces", PRESETS[self.kind])
+        if self.kind == "custom" or self.kind in PRESETS:
+            object.__setattr__(self, "pieces", parse_pieces(self.pieces))
+        elif self.pieces:
+            raise ValueError(f"course pieces are for a list of pieces, not course {self.kind!r}")
+
+    def piece_specs(self, vehicle: VehicleParams, layout: str | None = None) -> tuple[Piece, ...]:
+        """The pieces of this course (``layout`` overrides the lane change's)."""
+        if self.kind in ("corner", "open"):  # open ground draws (and ignores) a corner
+            return corner_pieces(self.approach_length, self.corner_direction, self.exit_length)
+        if self.kind == "lane_change":
+            return lane_change_pieces(layout or self.layout, vehicle.hull.overall_width)
+        return self.pieces
 
 
 @dataclass(frozen=True)
@@ -544,6 +638,7 @@ class EventConfig:
     # episode long before the Euler chart.
     rollover_pitch: float = math.radians(30.0)
     terminate_on_loss_of_control: bool = True
+    terminate_on_cone_strike: bool = True  # a struck cone fails the run (ISO 3888)
 
     def __post_init__(self) -> None:
         _check_fields(self, "events")
@@ -568,6 +663,8 @@ class RewardConfig:
     # policy was trained with 30 and 6/s.
     finish: float = 45.0  # one-off bonus for reaching the end in control
     late: float = 3.0  # per second behind the pace at the finish (never more than finish)
+    # a struck cone fails the run as a loss of control does: the same one-off penalty
+    cone_strike: float = 20.0  # one-off penalty at the first cone strike (gated courses)
 
     def __post_init__(self) -> None:
         _check_fields(self, "reward")
@@ -619,7 +716,7 @@ class EnvConfig:
                     f"{name} must be a {cls.__name__}, got {type(getattr(self, name)).__name__}"
                 )
         _check_fields(self, None)
-        check_corner_radius(self.course.corner_radius[0], self)
+        check_course(self)
         # the physics substep must divide the control interval (raises naming both)
         substeps_per_step(self.control_dt, self.vehicle.solver.substep)
 
@@ -631,30 +728,57 @@ def corner_radius_margin(vehicle: VehicleParams) -> float:
     return 0.5 * vehicle.suspension.ground_length
 
 
-def check_corner_radius(radius: float, cfg: EnvConfig) -> float:
+def check_corner_radius(radius: float, cfg: EnvConfig, name: str = "corner_radius") -> float:
+    """``radius`` [m] if every arc of the course drawing from ``corner_radius`` can take
+    it: the inside road edge must stay a real arc the hull can follow."""
     course = cfg.course
+    if course.kind in ("open", "lane_change"):
+        return radius
     margin = corner_radius_margin(cfg.vehicle)
-    least = 0.5 * course.road_width + margin
-    if course.kind == "corner" and radius < least:
-        raise ValueError(
-            f"corner_radius {radius!r} m is too tight for a {course.road_width} m road: "
-            f"it must be at least half the width + {margin:g} m = {least:g} m"
-        )
+    for p in course.piece_specs(cfg.vehicle):
+        if p.type == "arc" and p.radius is None:
+            _check_arc(name, radius, p, course.road_width, margin)
     return radius
+
+
+def _check_arc(name: str, radius: float, p: Piece, road_width: float, margin: float) -> None:
+    w = road_width if p.width is None else p.width
+    inside = max(0.5 * w if p.left is None else p.left, 0.5 * w if p.right is None else p.right)
+    least = inside + margin
+    if radius < least:
+        raise ValueError(
+            f"{name} {radius!r} m is too tight for the road's {inside:g} m half width: "
+            f"it must be at least that + {margin:g} m = {least:g} m"
+        )
+
+
+def check_course(cfg: EnvConfig) -> None:
+    """Every arc's least radius (its own, or ``corner_radius``'s) is one the hull can
+    follow on that road; raises ``ValueError`` naming the arc."""
+    course = cfg.course
+    check_corner_radius(course.corner_radius[0], cfg)
+    margin = corner_radius_margin(cfg.vehicle)
+    for i, p in enumerate(course.piece_specs(cfg.vehicle)):
+        if p.type == "arc" and p.radius is not None:
+            _check_arc(f"course piece {i} radius", p.radius[0], p, course.road_width, margin)
 
 
 # ---------------------------------------------------------------- constructor kwargs
 
 
 def make_config(
-    action_mode: str = "tracks", config: EnvConfig | Mapping | None = None, **kwargs: Any
+    env_mode: str = "tracks", config: EnvConfig | Mapping | None = None, **kwargs: Any
 ) -> EnvConfig:
-    """The checked :class:`EnvConfig` of an env of ``action_mode``.
+    """The checked :class:`EnvConfig` of an env whose controls are ``env_mode`` unless
+    the ``action_mode`` kwarg chooses others.
 
     ``config``: a whole configuration (an :class:`EnvConfig`, or a mapping as
     :func:`config_from_dict` takes, e.g. a loaded YAML file); ``kwargs`` (the table's
     names, :data:`KWARGS`) are applied on top of it.
     """
+    action_mode = env_mode
+    if "action_mode" in kwargs:  # the kwarg chooses the controls on any env id
+        action_mode = Choice(ACTION_MODES)("action_mode", kwargs.pop("action_mode"))
     if action_mode not in ACTION_MODES:
         raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
     unknown = sorted(set(kwargs) - set(SETTINGS_BY_NAME))
@@ -671,7 +795,8 @@ def make_config(
     if cfg.action_mode not in (None, action_mode):
         raise ValueError(
             f"config.action_mode is {cfg.action_mode!r} but this env's is {action_mode!r}: "
-            f"use the other env id, or dataclasses.replace(config, action_mode=None)"
+            f"pass action_mode={cfg.action_mode!r}, or dataclasses.replace(config, "
+            f"action_mode=None)"
         )
     # group by section, so cross-field checks see all the kwargs at once
     updates: dict[str | None, dict[str, Any]] = {}
@@ -695,7 +820,7 @@ def settings_markdown() -> str:
         holder = default if s.section is None else getattr(default, s.section)
         value = holder if s.attr is None else getattr(holder, s.attr)
         if s.attr is None:
-            shown = "all scenarios"
+            shown = "all scenarios" if s.section == "friction" else f"`{holder.kind!r}`"
         elif isinstance(value, VehicleParams):
             shown = "CVR(T), Tables 1-2"
         else:
@@ -727,6 +852,16 @@ class EpisodeOptions:
     corner_radius: float | None = None
     corner_angle: float | None = None
     corner_direction: int | None = None
+    layout: str | None = None  # the lane change's
+
+
+def _option_layout(name: str, value: Any, cfg: EnvConfig) -> str:
+    if cfg.course.kind != "lane_change":
+        raise ValueError(
+            f"option 'layout' applies to the lane change (CVRT-LaneChange-v0) only, "
+            f"not course {cfg.course.kind!r}"
+        )
+    return SETTINGS_BY_NAME["layout"].check(value)
 
 
 def _option_friction(name: str, value: Any, cfg: EnvConfig) -> FrictionConfig | FrictionMap:
@@ -764,6 +899,7 @@ OPTION_TABLE: dict[str, tuple[Callable[[str, Any, EnvConfig], Any], str]] = {
     "corner_radius": (_option_radius, "m"),
     "corner_angle": (_scalar_of("corner_angle"), "rad"),
     "corner_direction": (_option_direction, "`'left'` / `'right'`"),
+    "layout": (_option_layout, "`'iso3888-1'` / `'iso3888-2'`, lane change only"),
 }
 OPTIONS = tuple(OPTION_TABLE)
 

@@ -34,6 +34,7 @@ def loss_of_control(
     lateral_error: np.ndarray | None,
     events: EventConfig,
     road_half_width: float | None,
+    departed: np.ndarray | None = None,
 ) -> np.ndarray:
     """Loss-of-control kind of each vehicle after a control step.
 
@@ -45,13 +46,18 @@ def loss_of_control(
         events: the thresholds.
         road_half_width: [m] half the road width, or None on open ground (no road
             departure).
+        departed: (N,) bool, the road departures when the course judges them itself
+            (its edges vary along it: :func:`tracked_env.course.departed`); then
+            ``lateral_error`` and ``road_half_width`` are not used.
 
     Returns:
         (N,) object array: a kind from :data:`LOC_KINDS`, or None.
     """
     speed = np.hypot(states[:, L.U], states[:, L.V])
     n = states.shape[0]
-    if road_half_width is None or lateral_error is None:
+    if departed is not None:
+        pass
+    elif road_half_width is None or lateral_error is None:
         departed = np.zeros(n, dtype=bool)
     else:
         departed = np.abs(lateral_error) > road_half_width

@@ -10,6 +10,8 @@ MAX_EPISODE_STEPS = 600
 ENV_IDS = {
     "CVRT-Corner-v0": ("CornerEnv", "CornerVectorEnv"),
     "CVRT-CornerGear-v0": ("CornerGearEnv", "CornerGearVectorEnv"),
+    "CVRT-Course-v0": ("CourseEnv", "CourseVectorEnv"),
+    "CVRT-LaneChange-v0": ("LaneChangeEnv", "LaneChangeVectorEnv"),
 }
 
 

@@ -22,6 +22,10 @@ PX_PER_M = 10.0
 #: length and the track centres come from the vehicle parameters.
 TRACK_DRAW_WIDTH = 0.45
 HULL_OVERHANG = 0.9
+#: [m] cone spacing drawn along a gate's cone lines, and a cone's drawn radius
+#: (cosmetic: the rule is the footprint against the cone lines, course.cone_strikes)
+CONE_SPACING = 3.0
+CONE_RADIUS = 0.3
 GRASS = np.array([70, 110, 60], dtype=np.float64)
 DRY = np.array([190, 185, 175], dtype=np.float64)  # mu >= 0.9
 WET = np.array([40, 90, 200], dtype=np.float64)  # mu <= 0.1
@@ -52,10 +56,9 @@ class Renderer:
         fmap = task.batch.maps[i]
         rgb = friction_colour(fmap.mu_at(xs, ys))
         if not task.open:
-            ss = np.empty(xs.size)
-            ee = np.empty(xs.size)
-            C.project_points(task.state.courses[i], xs.ravel().copy(), ys.ravel().copy(), ss, ee)
-            off = (np.abs(ee) > 0.5 * task.state.courses[i, C.WIDTH]).reshape(n, n)
+            off = np.empty(xs.size, dtype=np.bool_)
+            C.off_road(task.state.courses[i], xs.ravel().copy(), ys.ravel().copy(), off)
+            off = off.reshape(n, n)
             rgb[off] = 0.55 * rgb[off] + 0.45 * GRASS
         img = Image.fromarray(rgb.astype(np.uint8)).resize((self.size, self.size), Image.NEAREST)
         draw = ImageDraw.Draw(img)
@@ -67,11 +70,25 @@ class Renderer:
             line = C.centreline(task.state.courses[i], step=1.0)
             pts = [px(x, y) for x, y in line]
             draw.line(pts, fill=(250, 250, 250), width=1)
+            self._cones(draw, px, task, i)
         if len(path) > 1:
             draw.line([px(x, y) for x, y in path[-400:]], fill=(230, 60, 40), width=2)
         self._vehicle(draw, px, s, task.cfg.vehicle.suspension)
         self._readout(draw, task, i)
         return np.asarray(img, dtype=np.uint8).copy()
+
+    def _cones(self, draw, px, task, i: int) -> None:
+        """The cones of the gated sections, :data:`CONE_SPACING` apart along each cone
+        line; once a cone has been struck the section's cones turn red."""
+        struck = bool(task.state.had_strike[i])
+        r = CONE_RADIUS * self.scale
+        for left, right, gated in C.edge_lines(task.state.courses[i], step=CONE_SPACING):
+            if not gated:
+                continue
+            colour = (220, 30, 30) if struck else (255, 140, 0)
+            for x, y in np.concatenate([left, right]):
+                u, v = px(x, y)
+                draw.ellipse([u - r, v - r, u + r, v + r], fill=colour, outline=(40, 20, 0))
 
     def _vehicle(self, draw, px, s, susp) -> None:
         """Hull and tracks: the tracks' ground run (``ground_length``) centred at
@@ -109,6 +126,8 @@ class Renderer:
             lines.insert(1, f"gear {ep.gear[i]}  steer {steer}  throttle {ep.throttle[i]:.2f}")
         if ep.loss_of_control[i] is not None:
             lines.append(f"LOSS OF CONTROL: {ep.loss_of_control[i]}")
+        if ep.had_strike[i]:
+            lines.append("CONE STRUCK")
         draw.rectangle([4, 4, 330, 8 + 14 * len(lines)], fill=(0, 0, 0))
         for k, text in enumerate(lines):
             draw.text((8, 6 + 14 * k), text, fill=(255, 255, 255))

@@ -3,11 +3,11 @@
 Scenarios (``FrictionConfig.scenarios``):
 
 - ``uniform``: one friction coefficient everywhere, from ``mu`` (wet to dry);
-- ``patch``: a low-friction patch (oil, mud, standing water) over part of the corner,
+- ``patch``: a low-friction patch (oil, mud, standing water) over part of a corner,
   the whole road width;
 - ``split``: one half of the road, left or right of the centreline, slippery (a verge):
   a vehicle on the centreline has one track on each;
-- ``step``: the friction changes at a point near the corner entry (dry to wet, or
+- ``step``: the friction changes at a point near a corner's entry (dry to wet, or
   wet to dry).
 
 All randomness comes from the generator passed to :func:`draw_friction`, so a seeded
@@ -25,15 +25,14 @@ import numpy as np
 
 from .config import FrictionConfig
 from .course import (
-    ANGLE,
-    APPROACH,
     FIELD_LEFT,
     FIELD_RIGHT,
     FIELD_S_BAND,
-    RADIUS,
-    WIDTH,
     centreline_bounds,
+    corners_of,
+    course_length,
     friction_grids,
+    half_span,
 )
 from .physics import FrictionMap
 
@@ -110,9 +109,19 @@ def friction_maps(
 
 def _course_field(scenario: str, mu: float, low: float, u: np.ndarray, course, desc: dict):
     """(kind, lo, hi, mu_in, mu_out) of :func:`~tracked_env.course.friction_grids`: the
-    scenario's friction over the course frame; its numbers go into ``desc``."""
-    arc = course[RADIUS] * course[ANGLE]
-    entry = course[APPROACH]
+    scenario's friction over the course frame; its numbers go into ``desc``. A patch or
+    a step is placed on one of the course's corners (curved sections), chosen by the
+    third uniform (the corner course has one); a course with none places them on its
+    middle fifth."""
+    corners = corners_of(course)
+    if corners:
+        which = min(int(u[2] * len(corners)), len(corners) - 1)
+        entry, arc = corners[which]
+        if len(corners) > 1:
+            desc.update(corner=which)
+    else:
+        length = float(course_length(course))
+        entry, arc = 0.4 * length, 0.2 * length
     if scenario == "patch":  # low on [start, start + length) along the road
         start = entry - 5.0 + u[0] * (5.0 + 0.5 * arc)  # from 5 m before to mid-corner
         length = (0.3 + 0.5 * u[1]) * arc + 5.0
@@ -137,7 +146,7 @@ def _course_maps(fields: list, courses: np.ndarray, out: list) -> None:
     cell = np.array([c for _, _, c in fields], dtype=np.float64)
     step = 2.0  # [m] centreline sampling for the extent; the pad covers the sag between
     lower, upper = centreline_bounds(courses[idx], step)
-    pad = (0.5 * courses[idx, WIDTH] + MAP_MARGIN + step)[:, None]
+    pad = (np.array([half_span(c) for c in courses[idx]]) + MAP_MARGIN + step)[:, None]
     lower, upper = lower - pad, upper + pad
     nx = np.array([max(1, math.ceil(n)) for n in (upper[:, 0] - lower[:, 0]) / cell])
     ny = np.array([max(1, math.ceil(n)) for n in (upper[:, 1] - lower[:, 1]) / cell])

@@ -20,6 +20,10 @@ import tracked_env  # noqa: E402, F401  (registers the ids)
 TRACKS_ID = "CVRT-Corner-v0"
 GEAR_ID = "CVRT-CornerGear-v0"
 ENV_IDS = (TRACKS_ID, GEAR_ID)
+COURSE_ID = "CVRT-Course-v0"
+LANE_CHANGE_ID = "CVRT-LaneChange-v0"
+#: every registered id
+ALL_ENV_IDS = (TRACKS_ID, GEAR_ID, COURSE_ID, LANE_CHANGE_ID)
 
 #: The ``info`` keys the spec (issue 3 item 6, DESIGN.md section 3) names, with the
 #: shape of each value; the reward terms (``reward_*``) come on top.
@@ -46,6 +50,8 @@ INFO_SHAPES = {
     "target_speed": (),
     "mean_speed": (),
     "loss_of_control": None,  # str or None
+    "cone_strike": None,  # bool: this step's footprint left a gate's cone lines
+    "failure": None,  # a loss-of-control kind, "cone_strike", or None
     "is_success": None,  # bool
     "cost": (),
 }

@@ -54,6 +54,8 @@ def hand_built(cfg, seed: int = 0):
         throttle=np.abs(take(N)),
         loss_of_control=objects([None, "spin_out", None]),
         had_loss=np.array([False, True, False]),
+        cone_strike=np.zeros(N, dtype=bool),
+        had_strike=np.zeros(N, dtype=bool),
         is_success=np.zeros(N, dtype=bool),
         reward=RewardTerms(*(take(N) for _ in RewardTerms._fields)),
         friction=objects([{}, {}, {}]),

@@ -14,7 +14,7 @@ import pytest
 
 import tracked_env
 
-from .conftest import ENV_IDS
+from .conftest import ALL_ENV_IDS, ENV_IDS
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -47,9 +47,9 @@ def test_ids_registered_with_time_limit_and_vector_entry_point(env_id):
     venv.close()
 
 
-def test_exactly_the_two_ids():
-    assert set(tracked_env.ENV_IDS) == set(ENV_IDS)
-    assert all(i in gym.registry for i in ENV_IDS)
+def test_exactly_the_registered_ids():
+    assert set(tracked_env.ENV_IDS) == set(ALL_ENV_IDS)
+    assert all(i in gym.registry for i in ALL_ENV_IDS)
 
 
 def test_register_envs_twice_is_harmless():

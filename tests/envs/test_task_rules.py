@@ -143,7 +143,14 @@ def test_reward_terms_by_hand():
         "reward_loss_of_control",
         "reward_finish",
         "reward_late",
+        "reward_cone_strike",
     }
+    np.testing.assert_array_equal(t.cone_strike, [0.0, 0.0, 0.0])  # no gates: none
+    struck = reward_terms(
+        np.ones(2), np.ones(2), np.zeros(2), np.zeros(2, bool), np.zeros(2, bool),
+        np.zeros(2), CFG, first_strike=np.array([True, False]),
+    )  # fmt: skip
+    np.testing.assert_array_equal(struck.cone_strike, [-20.0, 0.0])  # once, -w_s
     open_cfg = make_config("tracks", course="open", reward_lateral=3.0)
     zero, one = np.zeros(1, dtype=bool), np.ones(1)
     assert reward_terms(one, one, np.array([9.0]), zero, zero, one, open_cfg).lateral[0] == 0.0
@@ -220,11 +227,12 @@ def test_sample_episode_draws_the_same_stream_whatever_is_overridden():
     a = sample_episode([r1], [plain], cfg)
     b = sample_episode([r2], [forced], cfg)
     assert r1.random() == r2.random()  # the streams are in step afterwards
-    assert b.courses[0, C.RADIUS] == 12.0 and b.courses[0, C.ANGLE] == 1.0
-    assert b.courses[0, C.DIRECTION] == -1 and b.speed[0] == 3.0 and b.gear[0] == 6
+    arc_b, arc_a = C.piece(b.courses[0], 1), C.piece(a.courses[0], 1)
+    assert arc_b[C.P1] == 12.0 and arc_b[C.P2] == 1.0  # the corner's radius and angle
+    assert arc_b[C.P3] == -1 and b.speed[0] == 3.0 and b.gear[0] == 6
     assert b.friction_overrides[0] is forced.friction
     assert a.friction_draws[0]["mu"] == b.friction_draws[0]["mu"]
-    assert cfg.course.corner_radius[0] <= a.courses[0, C.RADIUS] <= cfg.course.corner_radius[1]
+    assert cfg.course.corner_radius[0] <= arc_a[C.P1] <= cfg.course.corner_radius[1]
 
 
 def test_sample_episode_batch_equals_one_at_a_time():

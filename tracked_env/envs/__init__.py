@@ -1,6 +1,20 @@
 """Gymnasium env classes: single-vehicle envs and native vector envs."""
 
-from .corner_env import CornerEnv, CornerGearEnv
-from .vector_env import CornerGearVectorEnv, CornerVectorEnv
+from .corner_env import CornerEnv, CornerGearEnv, CourseEnv, LaneChangeEnv
+from .vector_env import (
+    CornerGearVectorEnv,
+    CornerVectorEnv,
+    CourseVectorEnv,
+    LaneChangeVectorEnv,
+)
 
-__all__ = ["CornerEnv", "CornerGearEnv", "CornerGearVectorEnv", "CornerVectorEnv"]
+__all__ = [
+    "CornerEnv",
+    "CornerGearEnv",
+    "CornerGearVectorEnv",
+    "CornerVectorEnv",
+    "CourseEnv",
+    "CourseVectorEnv",
+    "LaneChangeEnv",
+    "LaneChangeVectorEnv",
+]

@@ -52,3 +52,11 @@ def info_rows(info: dict[str, Any], indices: Iterable[int]) -> list[dict[str, An
             [v[i] for i in indices] if v.ndim > 1 or v.dtype == object else v[indices].tolist()
         )
     return [dict(zip(keys, vals, strict=True)) for vals in zip(*cols, strict=True)]
+
+
+def with_defaults(env: Any, kwargs: dict[str, Any]) -> dict[str, Any]:
+    """``kwargs`` over the env class's ``course_defaults`` (none when a whole
+    ``config`` is given: it says what it wants)."""
+    if "config" in kwargs:
+        return dict(kwargs)
+    return {**env.course_defaults, **kwargs}

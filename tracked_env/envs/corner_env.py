@@ -1,4 +1,5 @@
-"""The single-vehicle Gymnasium envs: ``CVRT-Corner-v0`` and ``CVRT-CornerGear-v0``.
+"""The single-vehicle Gymnasium envs: ``CVRT-Corner-v0``, ``CVRT-CornerGear-v0``,
+``CVRT-Course-v0`` and ``CVRT-LaneChange-v0``.
 
 An adapter over a :class:`~tracked_env.task.CornerTask` of one vehicle: no physics,
 observation, reward or event code here.
@@ -15,7 +16,7 @@ from gymnasium.error import ResetNeeded
 from ..actions import action_space, check_actions
 from ..config import EnvConfig, make_config, parse_options
 from ..task import CornerTask
-from .common import RENDER_MODES, check_render_mode, info_rows, observation_space
+from .common import RENDER_MODES, check_render_mode, info_rows, observation_space, with_defaults
 from .docs import ENV_DOC
 
 _FIRST = np.zeros(1, dtype=np.int64)
@@ -26,11 +27,12 @@ class CornerEnv(gym.Env):
 
     metadata = {"render_modes": RENDER_MODES, "render_fps": 10}
     action_mode = "tracks"
+    course_defaults: dict = {}  # the env id's own kwargs, under the user's
 
     def __init__(self, render_mode: str | None = None, **kwargs: Any):
         check_render_mode(render_mode)
         self.render_mode = render_mode
-        self.cfg: EnvConfig = make_config(self.action_mode, **kwargs)
+        self.cfg: EnvConfig = make_config(self.action_mode, **with_defaults(self, kwargs))
         self.task = CornerTask(self.cfg, 1)
         self.action_space = action_space(self.cfg)
         self.observation_space = observation_space(self.task.obs_dim)
@@ -81,3 +83,18 @@ class CornerEnv(gym.Env):
 class CornerGearEnv(CornerEnv):
     __doc__ = ENV_DOC
     action_mode = "gear"
+
+
+class CourseEnv(CornerEnv):
+    """``CVRT-Course-v0``: any course (``course=`` a preset name or a list of pieces;
+    default the S-bend); ``action_mode="gear"`` for the gear controls."""
+
+    course_defaults = {"course": "s_bend"}
+
+
+class LaneChangeEnv(CornerEnv):
+    """``CVRT-LaneChange-v0``: the double lane change (``layout="iso3888-1"`` or
+    ``"iso3888-2"``), cones and cone strikes; ``action_mode="gear"`` for the gear
+    controls."""
+
+    course_defaults = {"course": "lane_change"}

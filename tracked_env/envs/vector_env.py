@@ -39,7 +39,7 @@ from gymnasium.vector.utils import batch_space
 from ..actions import action_space, check_actions
 from ..config import EpisodeOptions, make_config, parse_options
 from ..task import CornerTask
-from .common import RENDER_MODES, check_render_mode, observation_space
+from .common import RENDER_MODES, check_render_mode, observation_space, with_defaults
 
 AUTORESET_MODES = (AutoresetMode.SAME_STEP, AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED)
 
@@ -76,6 +76,7 @@ class CornerVectorEnv(VectorEnv):
 
     metadata = {"render_modes": RENDER_MODES, "autoreset_mode": AutoresetMode.SAME_STEP}
     action_mode = "tracks"
+    course_defaults: dict = {}  # the env id's own kwargs, under the user's
 
     def __init__(
         self,
@@ -98,7 +99,7 @@ class CornerVectorEnv(VectorEnv):
         self.num_envs = int(num_envs)
         self.max_episode_steps = max_episode_steps
         self.render_mode = render_mode
-        self.cfg = make_config(self.action_mode, **kwargs)
+        self.cfg = make_config(self.action_mode, **with_defaults(self, kwargs))
         self.task = CornerTask(self.cfg, self.num_envs)
         self.single_action_space = action_space(self.cfg)
         self.single_observation_space = observation_space(self.task.obs_dim)
@@ -257,3 +258,15 @@ class CornerGearVectorEnv(CornerVectorEnv):
     """``num_envs`` vehicles of ``CVRT-CornerGear-v0`` in one batch."""
 
     action_mode = "gear"
+
+
+class CourseVectorEnv(CornerVectorEnv):
+    """``num_envs`` vehicles of ``CVRT-Course-v0`` in one batch."""
+
+    course_defaults = {"course": "s_bend"}
+
+
+class LaneChangeVectorEnv(CornerVectorEnv):
+    """``num_envs`` vehicles of ``CVRT-LaneChange-v0`` in one batch."""
+
+    course_defaults = {"course": "lane_change"}

@@ -48,6 +48,13 @@ class HullParams(NamedTuple):
     inertia_yaw: float = 12006.0  # I_z [kg m^2], [P] Table 2 (estimated there)
     cg_height: float = 0.9  # h [m], CoM above ground at static rest, [P] Table 2
     gravity: float = 9.81  # g [m/s^2], standard gravity (assumed; 9.81 as usual)
+    # The outline on the ground (the footprint a cone must clear, and what the lane
+    # change's lane widths scale with), centred on the CoM (assumed: the paper's
+    # stations are spread evenly about it). Not in the paper: public CVR(T) (FV101
+    # Scorpion) data give an overall length of 4.79 m and widths of 2.2-2.23 m; 2.2 m
+    # is taken. Table 2's 1.7 m is the distance between track centres, not the width.
+    overall_length: float = 4.79  # [m] hull length, nose to tail, without the gun
+    overall_width: float = 2.2  # W [m] over the tracks (ISO 3888's vehicle width)
 
 
 class SuspensionParams(NamedTuple):
@@ -335,7 +342,7 @@ def validate(params: VehicleParams) -> VehicleParams:
                 "a finite number",
             )
     h, s, t, v, rc, bs, dr = params
-    for name in ("mass", "inertia_roll", "inertia_pitch", "inertia_yaw", "cg_height", "gravity"):
+    for name in HullParams._fields:
         _require(f"HullParams.{name}", getattr(h, name), getattr(h, name) > 0, "> 0")
     for name in ("stiffness", "track_width", "ground_length"):
         _require(f"SuspensionParams.{name}", getattr(s, name), getattr(s, name) > 0, "> 0")

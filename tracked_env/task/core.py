@@ -1,4 +1,5 @@
-"""The corner task over a batch of N vehicles: the one core behind every env adapter.
+"""The driving task over a batch of N vehicles, on any course: the one core behind every
+env adapter.
 
 :class:`CornerTask` owns the :class:`~tracked_env.physics.VehicleBatch` and the
 :class:`~tracked_env.task.state.EpisodeState`, the only two mutable things of the task;
@@ -15,10 +16,12 @@ import numpy as np
 from .. import course as C
 from ..actions import command
 from ..config import EnvConfig, EpisodeOptions
+from ..courses import describe
 from ..events import loss_of_control
 from ..physics import VehicleBatch
 from ..terrain import friction_maps
 from .episode import Settler, sample_episode
+from .gates import cone_strikes, road_departures
 from .info import batch_info
 from .observation import observation_rows, observe
 from .outcome import judge_step
@@ -35,12 +38,18 @@ class CornerTask:
         self.n = n
         self.batch = VehicleBatch(n, cfg.vehicle, control_dt=cfg.control_dt)
         self.open = cfg.course.kind == "open"
-        self.half_width = None if self.open else 0.5 * cfg.course.road_width
+        # a course with cones (the lane change, or pieces marked gate) is judged for
+        # cone strikes; the others skip the footprint's projection
+        pieces = cfg.course.piece_specs(cfg.vehicle)
+        self.gated = not self.open and (
+            cfg.course.kind == "lane_change" or any(p.gate for p in pieces)
+        )
         self.preview = np.asarray(cfg.preview_distances, dtype=np.float64)
         self.rows = observation_rows(cfg)
         self.obs_dim = len(self.rows)
         self.settler = Settler(cfg.vehicle)
         self.state: EpisodeState = initial_state(n, self.preview.size, cfg.course.road_width)
+        self.layouts = [cfg.course.layout] * n  # each lane change episode's layout
 
     def reset(
         self,
@@ -78,11 +87,15 @@ class CornerTask:
             throttle=start.throttle,
             loss_of_control=np.full(k, None, dtype=object),
             had_loss=np.zeros(k, dtype=bool),
+            cone_strike=np.zeros(k, dtype=bool),
+            had_strike=np.zeros(k, dtype=bool),
             is_success=np.zeros(k, dtype=bool),
             reward=RewardTerms.zeros(k),
             friction=objects([d for _, d in maps]),
         )
         self.state = with_rows(self.state, idx, fresh)
+        for j, i in enumerate(idx):
+            self.layouts[int(i)] = options[j].layout or self.cfg.course.layout
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Advance all vehicles one control step under checked ``actions``.
@@ -94,10 +107,10 @@ class CornerTask:
         cmd = command(actions, cfg)
         out = self.batch.step(cmd.belts, raise_on_blowup=False)
         where = track_course(ep.courses, self.batch.states, self.preview, self.open)
-        loc = loss_of_control(
-            self.batch.states, out, where.lateral_error, cfg.events, self.half_width
-        )
-        end = judge_step(loc, ep.had_loss, where.progress, ep.courses, cfg)
+        departed = None if self.open else road_departures(ep.courses, where)
+        loc = loss_of_control(self.batch.states, out, None, cfg.events, None, departed)
+        strike = cone_strikes(ep.courses, self.batch.states, cfg.vehicle) if self.gated else None
+        end = judge_step(loc, ep.had_loss, where.progress, ep.courses, cfg, strike, ep.had_strike)
         late = self.batch.sim_time - C.course_length(ep.courses) / ep.target_speed
         terms = reward_terms(
             where.progress - ep.progress,
@@ -107,6 +120,7 @@ class CornerTask:
             end.is_success,
             late,
             cfg,
+            end.first_strike,
         )
         self.state = ep._replace(
             **where._asdict(),
@@ -115,6 +129,8 @@ class CornerTask:
             throttle=ep.throttle if cmd.throttle is None else cmd.throttle,
             loss_of_control=loc,
             had_loss=end.had_loss,
+            cone_strike=end.strike,
+            had_strike=end.had_strike,
             is_success=end.is_success,
             reward=terms,
         )
@@ -133,12 +149,21 @@ class CornerTask:
         c = self.state.courses[i]
         course: dict = {"kind": self.cfg.course.kind}
         if not self.open:
+            shape = describe(c)
+            if self.cfg.course.kind == "corner":
+                arc = shape["pieces"][1]
+                course.update(
+                    corner_radius=arc["radius"],
+                    corner_angle=arc["angle"],
+                    corner_direction=arc["direction"],
+                )
+            elif self.cfg.course.kind == "lane_change":
+                course["layout"] = self.layouts[i]
             course.update(
-                corner_radius=float(c[C.RADIUS]),
-                corner_angle=float(c[C.ANGLE]),
-                corner_direction="left" if c[C.DIRECTION] > 0 else "right",
-                length=float(C.course_length(c)),
-                road_width=float(c[C.WIDTH]),
+                length=shape["length"],
+                road_width=self.cfg.course.road_width,
+                max_curvature=shape["max_curvature"],
+                pieces=shape["pieces"],
             )
         return {
             "course": course,

@@ -2,6 +2,7 @@
 vehicles that reset, and their settled start states.
 
 Each env has its own random generator and makes the same draws in the same order
+(the course's, :func:`tracked_env.courses.draw_row`, then friction, pace and speed)
 whatever is overridden (radius, angle, direction, friction, pace, speed), so options never
 shift the random stream of later episodes. The draws are per env (one generator
 each); everything built from them is vectorised over the resetting vehicles.
@@ -17,6 +18,7 @@ import numpy as np
 from .. import course as C
 from ..actions import gear_arrays
 from ..config import EnvConfig, EpisodeOptions, FrictionConfig
+from ..courses import draw_row
 from ..physics import FrictionMap, VehicleParams, settled_state
 from ..physics import layout as L
 from ..terrain import draw_friction
@@ -41,11 +43,23 @@ def sample_episode(
     """Draw k episodes, episode j from ``rngs[j]`` with overrides ``options[j]``."""
     cc = cfg.course
     rows, targets, speeds, draws, fcfgs, fmaps = [], [], [], [], [], []
+    specs = {None: cc.piece_specs(cfg.vehicle)}
     for rng, opts in zip(rngs, options, strict=True):
         # every sample is drawn even when overridden: same stream, same later episodes
-        radius = rng.uniform(*cc.corner_radius)
-        angle = rng.uniform(*cc.corner_angle)
-        direction = cc.corner_direction or (1 if rng.random() < 0.5 else -1)
+        if opts.layout not in specs:
+            specs[opts.layout] = cc.piece_specs(cfg.vehicle, opts.layout)
+        rows.append(
+            draw_row(
+                rng,
+                specs[opts.layout],
+                cc.road_width,
+                cc.corner_radius,
+                cc.corner_angle,
+                opts.corner_radius,
+                opts.corner_angle,
+                opts.corner_direction,
+            )
+        )
         fr = opts.friction
         fcfg = fr if isinstance(fr, FrictionConfig) else cfg.friction
         draws.append(draw_friction(rng, fcfg))
@@ -56,16 +70,6 @@ def sample_episode(
             speed = target
         else:
             speed = float(rng.uniform(*cfg.initial_speed))
-        rows.append(
-            (
-                cc.approach_length,
-                radius if opts.corner_radius is None else opts.corner_radius,
-                angle if opts.corner_angle is None else opts.corner_angle,
-                direction if opts.corner_direction is None else opts.corner_direction,
-                cc.exit_length,
-                cc.road_width,
-            )
-        )
         targets.append(target)
         speeds.append(speed if opts.initial_speed is None else opts.initial_speed)
         fcfgs.append(fcfg)

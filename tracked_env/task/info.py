@@ -43,8 +43,18 @@ def batch_info(
             ep.progress, sim_time, out=np.zeros_like(ep.progress), where=sim_time > 0
         ),
         "loss_of_control": ep.loss_of_control.copy(),
+        "cone_strike": ep.cone_strike.copy(),
+        "failure": failures(ep),
         "is_success": ep.is_success.copy(),
         "cost": (ep.loss_of_control != None).astype(np.float64),  # noqa: E711 (str/None)
     }
     info.update(ep.reward.as_info())
     return info
+
+
+def failures(ep: EpisodeState) -> np.ndarray:
+    """(N,) object: the step's failure, its loss-of-control kind (those come first), else
+    ``"cone_strike"`` on a cone strike, else None."""
+    out = ep.loss_of_control.copy()
+    out[ep.cone_strike & (out == None)] = "cone_strike"  # noqa: E711 (str/None)
+    return out

@@ -17,7 +17,9 @@ the course length:
 - ``reward_loss_of_control`` = ``-w_c`` on the episode's first loss of control only;
 - ``reward_finish`` = ``+w_f`` on reaching the end without ever losing control;
 - ``reward_late`` = ``-min(w_late * max(0, t - L / v_t), w_f)`` on that same step:
-  every second behind the pace at the finish, up to the whole bonus.
+  every second behind the pace at the finish, up to the whole bonus;
+- ``reward_cone_strike`` = ``-w_s`` on the episode's first cone strike (courses with
+  gates; the finish is forfeit too, as after a loss of control).
 
 The reward is their sum, in that order. There is no cost per step of living, so
 ending an episode early is never a way out. The trade-off, with the defaults (w_p 1,
@@ -46,6 +48,7 @@ REWARD_TERMS = (
     "reward_loss_of_control",
     "reward_finish",
     "reward_late",
+    "reward_cone_strike",
 )
 
 
@@ -59,6 +62,7 @@ class RewardTerms(NamedTuple):
     loss_of_control: np.ndarray
     finish: np.ndarray
     late: np.ndarray
+    cone_strike: np.ndarray
 
     @classmethod
     def zeros(cls, n: int) -> RewardTerms:
@@ -81,6 +85,7 @@ def reward_terms(
     finished: np.ndarray,
     late_s: np.ndarray,
     cfg: EnvConfig,
+    first_strike: np.ndarray | None = None,
 ) -> RewardTerms:
     """The step's reward terms of every vehicle.
 
@@ -93,8 +98,11 @@ def reward_terms(
         late_s: (N,) [s] time behind the pace: elapsed time less ``L / v_t`` (charged
             only where ``finished``).
         cfg: the weights (``cfg.reward``), the road width and ``control_dt``.
+        first_strike: (N,) bool: the episode's first cone strike happened this step
+            (None: none can, the course has no gates).
     """
     rw = cfg.reward
+    n = progress_gain.shape[0]
     if cfg.course.kind == "open":
         lateral = np.zeros(progress_gain.shape[0])
     else:
@@ -111,4 +119,5 @@ def reward_terms(
         finish=rw.finish * finished,
         # capped at the bonus: however late, finishing never scores below stopping
         late=-np.minimum(rw.late * np.maximum(late_s, 0.0), rw.finish) * finished,
+        cone_strike=np.zeros(n) if first_strike is None else -rw.cone_strike * first_strike,
     )

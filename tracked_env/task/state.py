@@ -31,7 +31,9 @@ class EpisodeState(NamedTuple):
     throttle: np.ndarray  # (N,) fraction of the gear's maximum speed
     loss_of_control: np.ndarray  # (N,) object: the last step's kind (events.py) or None
     had_loss: np.ndarray  # (N,) bool: control lost at some step of this episode
-    is_success: np.ndarray  # (N,) bool: reached the end, never out of control
+    cone_strike: np.ndarray  # (N,) bool: the footprint left a gate's cone lines this step
+    had_strike: np.ndarray  # (N,) bool: a cone struck at some step of this episode
+    is_success: np.ndarray  # (N,) bool: reached the end, never out of control, no cone hit
     reward: RewardTerms  # the last step's reward terms, each (N,)
     friction: np.ndarray  # (N,) object: the episode's friction description (dict)
 
@@ -51,6 +53,8 @@ def initial_state(n: int, n_preview: int, road_width: float) -> EpisodeState:
         throttle=np.zeros(n),
         loss_of_control=np.full(n, None, dtype=object),
         had_loss=np.zeros(n, dtype=bool),
+        cone_strike=np.zeros(n, dtype=bool),
+        had_strike=np.zeros(n, dtype=bool),
         is_success=np.zeros(n, dtype=bool),
         reward=RewardTerms.zeros(n),
         friction=objects([{} for _ in range(n)]),
