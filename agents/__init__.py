@@ -17,7 +17,12 @@ from .stats import wilson_interval
 DRIVERS = {"path": PathDriver, "gear": GearDriver, "random": RandomDriver}
 
 #: the classical driver of each env id
-CLASSICAL = {"CVRT-Corner-v0": "path", "CVRT-CornerGear-v0": "gear"}
+CLASSICAL = {
+    "CVRT-Corner-v0": "path",
+    "CVRT-CornerGear-v0": "gear",
+    "CVRT-Course-v0": "path",
+    "CVRT-LaneChange-v0": "path",
+}
 
 
 def load_driver(spec: str | DriverSpec, env):

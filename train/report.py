@@ -9,8 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
-#: The classical driver each env is compared with.
-CLASSICAL = {"CVRT-Corner-v0": "path", "CVRT-CornerGear-v0": "gear"}
+from agents import CLASSICAL  # noqa: F401  (the classical driver each env is compared with)
 
 
 def rate_ci(rate: float, ci: Sequence[float]) -> str:

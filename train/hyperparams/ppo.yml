@@ -43,3 +43,40 @@ CVRT-CornerGear-v0:
   max_grad_norm: 0.5
   vf_coef: 0.5
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh)"
+
+# The other courses, with the corner's settings (the same observation and actions).
+CVRT-Course-v0:
+  env_wrapper: agents.pace_action.PaceResidual
+  n_envs: 64
+  n_timesteps: !!float 2e6
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 128
+  batch_size: 2048
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: lin_3e-4
+  ent_coef: 0.0
+  clip_range: 0.2
+  max_grad_norm: 0.5
+  vf_coef: 0.5
+  policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh, log_std_init=-2.0)"
+
+CVRT-LaneChange-v0:
+  env_wrapper: agents.pace_action.PaceResidual
+  n_envs: 64
+  n_timesteps: !!float 2e6
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 128
+  batch_size: 2048
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: lin_3e-4
+  ent_coef: 0.0
+  clip_range: 0.2
+  max_grad_norm: 0.5
+  vf_coef: 0.5
+  policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh, log_std_init=-2.0)"
