@@ -572,10 +572,61 @@ def centreline(c: np.ndarray, step: float = 0.5) -> np.ndarray:
 
 def centreline_bounds(courses: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
     """``(lower, upper)`` (k, 2) [m]: per course row, the least and greatest (x, y) of
-    :func:`centreline` ``(c, step)``'s points."""
-    pts = [centreline(c, step) for c in courses]
-    lower = np.array([p.min(axis=0) for p in pts]).reshape(-1, 2)
-    upper = np.array([p.max(axis=0) for p in pts]).reshape(-1, 2)
+    :func:`centreline` ``(c, step)``'s points, equal to them bit for bit, computed for
+    all k courses together where their pieces are straights and arcs (the others one by
+    one)."""
+    k = courses.shape[0]
+    lower, upper = np.empty((k, 2)), np.empty((k, 2))
+    kinds = courses[:, HEADER + KIND : HEADER + MAX_PIECES * NPIECE : NPIECE]
+    used = np.arange(MAX_PIECES)[None, :] < courses[:, NPIECES, None]
+    simple = np.flatnonzero(((kinds == STRAIGHT) | (kinds == ARC) | ~used).all(axis=1)).tolist()
+    for b in sorted(set(range(k)) - set(simple)):
+        pts = centreline(courses[b], step)
+        lower[b], upper[b] = pts.min(axis=0), pts.max(axis=0)
+    if not simple:
+        return lower, upper
+    cs = courses[simple]
+    lengths = course_length(cs)
+    parts = [np.linspace(0.0, float(n), max(2, int(n / step) + 1)) for n in lengths]
+    counts = np.array([q.size for q in parts])
+    s = np.concatenate(parts)
+    owner = np.repeat(np.arange(len(simple)), counts)
+    x, y = np.empty_like(s), np.empty_like(s)
+    npieces = cs[:, NPIECES].astype(np.int64)
+    # each piece's sampled start point, chained by centreline's scalar formulas
+    starts = np.zeros((len(simple), MAX_PIECES, 2))
+    for j, c in enumerate(cs.tolist()):  # Python floats: the same IEEE arithmetic, faster
+        sx, sy = 0.0, 0.0
+        for p in range(int(npieces[j])):
+            q = c[HEADER + p * NPIECE : HEADER + (p + 1) * NPIECE]
+            starts[j, p] = sx, sy
+            if q[KIND] == STRAIGHT:
+                sx, sy = sx + q[LEN] * q[COS0], sy + q[LEN] * q[SIN0]
+            else:
+                rc, d, th = q[P1], q[P3], q[P2]
+                gx, gy = rc * math.sin(th), d * rc * (1.0 - math.cos(th))
+                sx, sy = sx + gx * q[COS0] - gy * q[SIN0], sy + gx * q[SIN0] + gy * q[COS0]
+    for p in range(int(npieces.max())):
+        o = HEADER + p * NPIECE
+        f = cs[owner, o : o + NPIECE]  # (samples, NPIECE): the fields of piece p
+        n_of = npieces[owner]
+        lo, hi = f[:, S0], f[:, S0] + f[:, LEN]
+        m = p < n_of
+        m &= (s > lo) | (p == 0)
+        m &= (s <= hi) | (p == n_of - 1)
+        f, t = f[m], s[m] - lo[m]
+        sx, sy = starts[owner[m], p, 0], starts[owner[m], p, 1]
+        arc = f[:, KIND] == ARC
+        xs, ys = sx + t * f[:, COS0], sy + t * f[:, SIN0]
+        rc, d = f[arc, P1], f[arc, P3]
+        ang = t[arc] / rc
+        fx, fy = rc * np.sin(ang), d * rc * (1.0 - np.cos(ang))
+        xs[arc] = sx[arc] + fx * f[arc, COS0] - fy * f[arc, SIN0]
+        ys[arc] = sy[arc] + fx * f[arc, SIN0] + fy * f[arc, COS0]
+        x[m], y[m] = xs, ys
+    first = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    lower[simple] = np.stack([np.minimum.reduceat(x, first), np.minimum.reduceat(y, first)], 1)
+    upper[simple] = np.stack([np.maximum.reduceat(x, first), np.maximum.reduceat(y, first)], 1)
     return lower, upper
 
 
