@@ -316,7 +316,8 @@ def test_info_keys_shapes_and_reward_terms(env_id, course):
         obs, reward, term, trunc, info = env.step(a)
         steps += 1
         check_info(info, env)
-        assert info["sim_time"] == pytest.approx(steps * dt, rel=1e-12)
+        # step x dt to the bit: k / 10 for the default 0.1 s (item 10: no float noise)
+        assert info["sim_time"] == steps / round(1 / dt)
         terms = sum(v for k, v in info.items() if k.startswith("reward_"))
         assert reward == pytest.approx(terms, rel=1e-12, abs=1e-12)
         if term or trunc:

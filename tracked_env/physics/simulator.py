@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from fractions import Fraction
 
 import numba
 import numpy as np
@@ -98,6 +99,22 @@ def substeps_per_step(control_dt: float, substep: float) -> int:
 _NO_MAP = FrictionMap.uniform(0.0)
 
 
+def clock_ratio(control_dt: float) -> tuple[float, int]:
+    """``(p, q)`` with ``control_dt == p / q``, so that the time after ``k`` steps,
+    ``k * p / q``, is the double nearest the exact ``k`` steps of ``p / q`` s.
+
+    Counting steps, not summing ``dt``, keeps the clock from drifting (72 sums of 0.1
+    give 7.19999999999999); and dividing whole numbers, not multiplying by the float
+    ``dt``, keeps it clean (3 x 0.1 is 0.30000000000000004, 3 / 10 is 0.3). ``p / q``
+    is the simplest fraction (denominator up to 10**6) equal to the float
+    ``control_dt``; a ``dt`` with none has ``(dt, 1)``, the product.
+    """
+    frac = Fraction(control_dt).limit_denominator(10**6)
+    if frac.numerator / frac.denominator == control_dt:
+        return float(frac.numerator), frac.denominator
+    return control_dt, 1
+
+
 class VehicleBatch:
     """N vehicles, their states (N, NX) and outputs (N, NOUT), advanced together.
 
@@ -124,7 +141,8 @@ class VehicleBatch:
         self.n_sub = substeps_per_step(self.control_dt, params.solver.substep)
         self.states = np.tile(settled_state(params=params), (self.n, 1))
         self.outputs = np.zeros((self.n, L.NOUT))
-        self.sim_time = np.zeros(self.n)
+        self.steps = np.zeros(self.n, dtype=np.int64)  # control steps since each reset
+        self._clock = clock_ratio(self.control_dt)
         if friction is None:  # placeholder slots until set_map fills them
             self.set_friction([_NO_MAP] * self.n)
             self._unmapped = set(range(self.n))
@@ -151,6 +169,13 @@ class VehicleBatch:
     def __setstate__(self, state: dict) -> None:
         self.__dict__.update(state)
         self._kernel = self._resolve_kernel()
+
+    @property
+    def sim_time(self) -> np.ndarray:
+        """(N,) [s] each vehicle's time since its reset: its step count x ``control_dt``
+        (see :func:`clock_ratio`), a fresh array."""
+        p, q = self._clock
+        return self.steps * p / q
 
     def set_friction(self, friction: FrictionMap | Sequence[FrictionMap]) -> None:
         """One map for every vehicle, or one per vehicle (then :meth:`set_map` can
@@ -189,7 +214,7 @@ class VehicleBatch:
         if state.shape != (L.NX,) or not np.all(np.isfinite(state)):
             raise ValueError(f"state must be a finite array of shape ({L.NX},)")
         self.states[index] = state
-        self.sim_time[index] = 0.0
+        self.steps[index] = 0
         self.outputs[index] = 0.0
 
     def refresh(self, index: int) -> None:
@@ -231,7 +256,7 @@ class VehicleBatch:
             self.states, cmd, self.n_sub, *self.params,
             self.grids, self.metas, self.map_index, self.outputs,
         )  # fmt: skip
-        self.sim_time += self.control_dt
+        self.steps += 1
         status = self.outputs[:, L.STATUS]
         if raise_on_blowup and status.any():
             bad = np.flatnonzero(status != L.STATUS_OK)
