@@ -49,6 +49,8 @@ INFO_SHAPES = {
     "is_success": None,  # bool
     "cost": (),
 }
+#: The gear env's ``info`` adds its controls (newcomer issue item 9), with their types.
+GEAR_INFO = {"gear": int, "steer": int, "throttle": float}
 
 
 @pytest.fixture(params=ENV_IDS)

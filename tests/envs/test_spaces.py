@@ -15,7 +15,15 @@ from gymnasium import spaces
 from tracked_env.envs.docs import observation_markdown
 from tracked_env.task import observation_table
 
-from .conftest import ENV_IDS, GEAR_ID, INFO_SHAPES, TRACKS_ID, random_actions
+from .conftest import (
+    ENV_IDS,
+    GEAR_ID,
+    GEAR_INFO,
+    INFO_SHAPES,
+    TRACKS_ID,
+    random_actions,
+    throttle_levels,
+)
 
 README = Path(__file__).resolve().parents[2] / "README.md"
 LOC_KINDS = {None, "spin_out", "rollover", "road_departure", "numerical"}
@@ -283,7 +291,10 @@ def test_readme_documents_the_observation_table():
 def check_info(info: dict, env) -> None:
     reward_keys = {k for k in info if k.startswith("reward_")}
     assert {"reward_loss_of_control", "reward_finish"} <= reward_keys
-    assert set(info) == set(INFO_SHAPES) | reward_keys
+    controls = set(GEAR_INFO) if env.unwrapped.cfg.action_mode == "gear" else set()
+    assert set(info) == set(INFO_SHAPES) | reward_keys | controls
+    for k in controls:
+        assert type(info[k]) is GEAR_INFO[k], (k, type(info[k]))
     for k, shape in INFO_SHAPES.items():
         if shape == ():
             assert isinstance(info[k], float), (k, type(info[k]))
@@ -326,6 +337,33 @@ def test_info_keys_shapes_and_reward_terms(env_id, course):
             assert info["sim_time"] == 0.0
             steps = 0
     env.close()
+
+
+def test_gear_info_carries_the_controls_the_observation_shows():
+    """Item 9: the gear env's ``info`` has ``gear``, ``steer`` and ``throttle``, equal to
+    their observation entries (scale 1) at reset and after each step, in the single and
+    the vector env; the tracks env has none of them (it has no such controls)."""
+    env = gym.make(GEAR_ID)
+    names = env.unwrapped.observation_names
+    col = {k: names.index(k) for k in GEAR_INFO}
+    obs, info = env.reset(seed=3, options={"gear": 4})
+    assert (info["gear"], info["steer"]) == (4, 0)
+    seen = set()
+    for a in [np.array([2, 0, 4]), np.array([2, 2, 1]), np.array([5, 1, 3])] * 2:
+        for k, j in col.items():
+            assert np.float32(info[k]) == obs[j], k  # the observation is float32
+        obs, _, term, trunc, info = env.step(a)
+        assert (info["gear"], info["steer"]) == (a[0] + 1, {0: 1, 1: 0, 2: -1}[a[1]])
+        assert info["throttle"] == a[2] / (throttle_levels(env) - 1)
+        seen.add(info["steer"])
+        assert not (term or trunc)
+    assert seen == {1, 0, -1}
+    venv = gym.make_vec(GEAR_ID, num_envs=2, vectorization_mode="vector_entry_point")
+    vobs, vinfo = venv.reset(seed=3)
+    for k, j in col.items():
+        assert np.array_equal(vinfo[k].astype(np.float32), vobs[:, j]), k
+    _, tinfo = gym.make(TRACKS_ID).reset(seed=3)
+    assert not set(GEAR_INFO) & set(tinfo)
 
 
 def test_station_forces_carry_the_weight_at_reset():

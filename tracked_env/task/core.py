@@ -126,7 +126,9 @@ class CornerTask:
 
     def info(self) -> dict[str, np.ndarray]:
         """The ``info`` entries of every vehicle, as arrays over the batch (SI, rad)."""
-        return batch_info(self.batch.states, self.batch.outputs, self.batch.sim_time, self.state)
+        controls = self.cfg.action_mode == "gear"
+        b = self.batch
+        return batch_info(b.states, b.outputs, b.sim_time, self.state, controls)
 
     def episode(self, i: int) -> dict:
         """Vehicle ``i``'s episode conditions (course geometry, friction scenario)."""

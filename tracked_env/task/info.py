@@ -1,6 +1,8 @@
 """The ``info`` of every vehicle, as arrays over the batch (SI units, radians).
 
-Names and shapes as DESIGN.md section 3 lists them; the adapters split the arrays
+Names and shapes as DESIGN.md section 3 lists them, and with the gear controls the
+engaged ``gear`` (1..7), ``steer`` (+1 left, 0, -1 right) and ``throttle`` (fraction of
+the gear's top speed), as the observation has them; the adapters split the arrays
 into one dict per env (``tracked_env.envs.common.info_rows``).
 """
 
@@ -13,9 +15,14 @@ from .state import EpisodeState
 
 
 def batch_info(
-    states: np.ndarray, outputs: np.ndarray, sim_time: np.ndarray, ep: EpisodeState
+    states: np.ndarray,
+    outputs: np.ndarray,
+    sim_time: np.ndarray,
+    ep: EpisodeState,
+    controls: bool = False,
 ) -> dict[str, np.ndarray]:
-    """The ``info`` entries of N vehicles: fresh arrays, leading axis N."""
+    """The ``info`` entries of N vehicles: fresh arrays, leading axis N; ``controls``
+    (the gear action mode) adds ``gear``, ``steer`` and ``throttle``."""
     s, o = states, outputs
     info = {
         "x": s[:, L.X].copy(),
@@ -46,5 +53,7 @@ def batch_info(
         "is_success": ep.is_success.copy(),
         "cost": (ep.loss_of_control != None).astype(np.float64),  # noqa: E711 (str/None)
     }
+    if controls:
+        info.update(gear=ep.gear.copy(), steer=ep.steer.copy(), throttle=ep.throttle.copy())
     info.update(ep.reward.as_info())
     return info
