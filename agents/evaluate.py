@@ -98,13 +98,15 @@ def run_jobs(
     next_job = 0
 
     def start(mask: np.ndarray):
-        """Give the slots of ``mask`` the next jobs (or leave them idle); reset them."""
+        """Give the slots of ``mask`` the next jobs and reset them. Slots left without
+        a job are reset too (the env refuses to step an ended episode) but stay idle;
+        None once no slot has a job left."""
         nonlocal next_job
         idx = np.flatnonzero(mask)
         take = idx[: max(0, len(jobs) - next_job)]
         job[idx] = -1
         live[idx] = False
-        if take.size == 0:
+        if take.size == 0 and not live.any():
             return None
         seeds: list[int | None] = [None] * n
         options: list[dict | None] = [None] * n
@@ -115,7 +117,7 @@ def run_jobs(
         use = np.zeros(n, dtype=bool)
         use[take] = True
         live[take] = True
-        obs, info = env.reset_each(seeds, options, mask=use)
+        obs, info = env.reset_each(seeds, options, mask=mask)
         lost[use] = False
         first_loss[use] = None
         peak_beta[use] = np.abs(info["side_slip"][use])
@@ -123,7 +125,7 @@ def run_jobs(
         if per_episode:
             for i in take:
                 slot_drivers[i] = RandomDriver(_SlotView(env.cfg, env.rngs[i]), **driver.params)
-        return obs, use
+        return obs, mask
 
     try:
         obs, _ = start(np.ones(n, dtype=bool))
@@ -141,8 +143,9 @@ def run_jobs(
             if new_loss.any():
                 first_loss[new_loss] = loc[new_loss]
                 lost |= new_loss
-            ended = (term | trunc) & live
-            if not ended.any():
+            done = term | trunc
+            ended = done & live
+            if not done.any():
                 continue
             sim_time, progress, success = info["sim_time"], info["progress"], info["is_success"]
             for i in np.flatnonzero(ended):
@@ -161,11 +164,11 @@ def run_jobs(
                 )
                 if on_outcome is not None:
                     on_outcome(j, outcomes[j])
-            started = start(ended)
+            started = start(done)
             if started is not None:
-                new_obs, use = started
+                new_obs, reset = started
                 obs = obs.copy()
-                obs[use] = new_obs[use]
+                obs[reset] = new_obs[reset]
     finally:
         venv.close()
     return outcomes  # type: ignore[return-value]

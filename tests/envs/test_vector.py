@@ -212,6 +212,42 @@ def test_vector_env_time_limit_truncates(env_id):
     native.close()
 
 
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_disabled_autoreset_refuses_to_step_an_ended_episode(env_id):
+    """Item 12: with ``AutoresetMode.DISABLED`` a step while an env's episode has ended
+    raises ``ResetNeeded`` naming exactly the ended envs, and changes nothing (no
+    simulation, no reward); once they are reset (partially), stepping goes on."""
+    from gymnasium.error import ResetNeeded
+
+    native = make_native(
+        env_id, 3, max_episode_steps=4, friction=0.8, autoreset_mode=AutoresetMode.DISABLED
+    )
+    env = native.unwrapped
+    zero = np.zeros((3, 2), np.float32) if env_id == TRACKS_ID else np.array([[0, 1, 0]] * 3)
+    native.reset(seed=0)
+    native.step(zero)
+    native.step(zero)
+    native.reset(options={"reset_mask": np.array([False, True, False])})  # env 1 restarts
+    for _ in range(2):
+        _, _, term, trunc, _ = native.step(zero)
+    assert trunc.tolist() == [True, False, True] and not term.any()
+    before = env.task.batch.states.copy(), env.task.batch.steps.copy()
+    with pytest.raises(ResetNeeded, match=r"envs \[0, 2\] have ended"):
+        native.step(zero)
+    assert np.array_equal(env.task.batch.states, before[0])
+    assert np.array_equal(env.task.batch.steps, before[1])
+    env.reset_each([5, None, None], [None] * 3, mask=np.array([True, False, False]))
+    with pytest.raises(ResetNeeded, match=r"envs \[2\] have ended"):
+        native.step(zero)
+    native.reset(options={"reset_mask": np.array([False, False, True])})
+    _, _, _, trunc, info = native.step(zero)
+    assert not trunc.any()  # the refused steps did not count
+    assert info["sim_time"].tolist() == [0.1, 0.3, 0.1]
+    _, _, _, trunc, _ = native.step(zero)
+    assert trunc.tolist() == [False, True, False]  # env 1's fourth step since its reset
+    native.close()
+
+
 def test_vector_env_default_time_limit_is_the_registered_one():
     native = make_native(TRACKS_ID, 2, friction=0.8, course="open")
     native.reset(seed=0, options={"initial_speed": 0.0})

@@ -19,6 +19,9 @@ vectorization_mode="vector_entry_point", autoreset_mode=...)``) and shown in
   ``reset(options={"reset_mask": mask})`` (Gymnasium's partial reset) or
   :meth:`CornerVectorEnv.reset_each` with a ``mask``, each with its own seed and
   options (how the loss-of-control evaluation gives every episode its own seed).
+  Stepping while an env's episode has ended raises ``ResetNeeded`` naming the envs
+  to reset (as Gymnasium's own vector envs refuse it): an ended episode is never
+  simulated on, nor paid reward.
 
 Either way the results equal ``gymnasium.vector.SyncVectorEnv(..., autoreset_mode=...)``
 over N single envs. The time limit (``max_episode_steps``) is applied here. All the
@@ -111,7 +114,9 @@ class CornerVectorEnv(VectorEnv):
         }
         self.rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
         self.elapsed = np.zeros(self.num_envs, dtype=np.int64)
-        self._pending = np.zeros(self.num_envs, dtype=bool)  # NEXT_STEP: reset next step
+        # envs whose episode ended: NEXT_STEP resets them next step, DISABLED refuses
+        # to step until they are reset
+        self._pending = np.zeros(self.num_envs, dtype=bool)
         self._started = False
         self._paths: list[list[tuple[float, float]]] = [[] for _ in range(self.num_envs)]
         self._renderer = None
@@ -180,6 +185,13 @@ class CornerVectorEnv(VectorEnv):
         if not self._started:
             raise ResetNeeded(f"{type(self).__name__}: call reset() before step()")
         a = check_actions(actions, self.cfg, self.num_envs, single=False)
+        if self.autoreset_mode == AutoresetMode.DISABLED and self._pending.any():
+            ended = np.flatnonzero(self._pending).tolist()
+            raise ResetNeeded(
+                f"{type(self).__name__}: the episodes of envs {ended} have ended and "
+                f"autoreset is disabled: reset them first "
+                f"(reset(options={{'reset_mask': mask}}) or reset_each(..., mask=mask))"
+            )
         obs, reward, terminated = self.task.step(a)
         self.elapsed += 1
         if self.max_episode_steps is None:
@@ -190,6 +202,7 @@ class CornerVectorEnv(VectorEnv):
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
             return self._next_step_autoreset(obs, reward, terminated, truncated)
         if self.autoreset_mode == AutoresetMode.DISABLED:
+            self._pending = terminated | truncated
             info = self.task.info()
             self._record_paths(info)
             return (
