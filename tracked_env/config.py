@@ -16,8 +16,9 @@ with a hint). Every bad value raises ``ValueError`` naming it.
 
 from __future__ import annotations
 
+import difflib
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
@@ -258,13 +259,15 @@ class FrictionSpec:
 @dataclass(frozen=True)
 class Setting:
     """One constructor kwarg: ``section.attr`` of :class:`EnvConfig` (section ``None``:
-    a top-level field; ``attr`` ``None``: the whole section, as ``friction``)."""
+    a top-level field; ``attr`` ``None``: the whole section, as ``friction``).
+    ``modes``: the action modes that use it; an env of another mode refuses it."""
 
     name: str
     section: str | None
     attr: str | None
     parser: Callable
     doc: str
+    modes: tuple[str, ...] = ACTION_MODES
 
     def check(self, value: Any) -> Any:
         """The canonical form of ``value`` as this setting's field holds it."""
@@ -425,7 +428,8 @@ SETTINGS: tuple[Setting, ...] = (
         None,
         "max_track_speed",
         Number(0.1, 50.0, "m/s"),
-        "belt speed at action +-1 (`CVRT-Corner-v0`)",
+        "belt speed at action +-1",
+        modes=("tracks",),
     ),
     Setting(
         "control_dt",
@@ -453,7 +457,8 @@ SETTINGS: tuple[Setting, ...] = (
         None,
         "throttle_levels",
         Integer(2, 101),
-        "throttle indices 0..K-1 (`CVRT-CornerGear-v0`)",
+        "throttle indices 0..K-1",
+        modes=("gear",),
     ),
     Setting(
         "observe_friction",
@@ -470,13 +475,40 @@ SETTINGS: tuple[Setting, ...] = (
         "curvature preview distances ahead",
     ),
     Setting(
-        "third_gear_ratio", None, "third_gear_ratio", ThirdGearRatio(), "third gear's steer ratio"
+        "third_gear_ratio",
+        None,
+        "third_gear_ratio",
+        ThirdGearRatio(),
+        "third gear's steer ratio",
+        modes=("gear",),
     ),
     Setting("vehicle_params", None, "vehicle", Vehicle(), "the vehicle's physical parameters"),
 )
 SETTINGS_BY_NAME = {s.name: s for s in SETTINGS}
 #: Every constructor kwarg besides ``config`` and ``render_mode``.
 KWARGS = tuple(SETTINGS_BY_NAME)
+
+
+def unknown_names(what: str, names: Iterable[str], valid: Iterable[str], where: str = "") -> str:
+    """The message for unknown ``names`` of ``what`` (``"env kwarg"``, ...) ``where``:
+    each with the closest valid name ("did you mean"), then the valid ones."""
+    valid = [str(v) for v in valid]
+    parts = []
+    for name in names:
+        close = difflib.get_close_matches(str(name), valid, n=1)
+        parts.append(f"{name!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
+    many = "s" if len(parts) > 1 else ""
+    at = f" in {where}" if where else ""
+    return f"unknown {what}{many} {', '.join(parts)}{at}; valid: {', '.join(valid)}"
+
+
+def check_modes(names: Iterable[str], action_mode: str) -> None:
+    """Refuse the settings ``names`` that an env of ``action_mode`` does not use (the
+    rows' ``modes``), naming each with the modes that use it."""
+    unused = [SETTINGS_BY_NAME[k] for k in names if action_mode not in SETTINGS_BY_NAME[k].modes]
+    if unused:
+        said = "; ".join(f"{s.name} is used by {' / '.join(s.modes)} actions only" for s in unused)
+        raise ValueError(f"{said}, not by this env's {action_mode!r} actions: drop it")
 
 
 def _check_fields(obj: Any, section: str | None) -> None:
@@ -659,7 +691,7 @@ def make_config(
         raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
     unknown = sorted(set(kwargs) - set(SETTINGS_BY_NAME))
     if unknown:
-        raise ValueError(f"unknown env kwarg(s) {unknown}; valid: ['config', *{list(KWARGS)}]")
+        raise ValueError(unknown_names("env kwarg", unknown, ("config", *KWARGS)))
     if config is None:
         cfg = EnvConfig()
     elif isinstance(config, EnvConfig):
@@ -684,7 +716,9 @@ def make_config(
             updates.setdefault(s.section, {})[s.attr] = s.check(value)
     top = updates.pop(None, {})
     sections = {name: replace(getattr(cfg, name), **attrs) for name, attrs in updates.items()}
-    return replace(cfg, action_mode=action_mode, **sections, **top)
+    cfg = replace(cfg, action_mode=action_mode, **sections, **top)
+    check_modes(kwargs, cfg.action_mode)  # against the mode the env resolved to
+    return cfg
 
 
 def settings_markdown() -> str:
@@ -701,7 +735,8 @@ def settings_markdown() -> str:
         else:
             shown = f"`{_show(value)}`"
         where = s.section if s.attr is None else ".".join(x for x in (s.section, s.attr) if x)
-        rows.append(f"| `{s.name}` | `{where}` | {s.parser.describe()} | {shown} | {s.doc} |")
+        only = "" if s.modes == ACTION_MODES else f" (`{'` / `'.join(s.modes)}` actions only)"
+        rows.append(f"| `{s.name}` | `{where}` | {s.parser.describe()} | {shown} | {s.doc}{only} |")
     return "\n".join(rows)
 
 
@@ -776,7 +811,7 @@ def parse_options(options: dict | None, cfg: EnvConfig) -> EpisodeOptions:
         raise ValueError(f"options must be a dict, got {type(options).__name__}")
     unknown = sorted(set(options) - set(OPTION_TABLE))
     if unknown:
-        raise ValueError(f"unknown reset option(s) {unknown}; valid: {list(OPTIONS)}")
+        raise ValueError(unknown_names("reset option", unknown, OPTIONS))
     return EpisodeOptions(**{k: OPTION_TABLE[k][0](k, v, cfg) for k, v in options.items()})
 
 
@@ -811,7 +846,7 @@ def _rebuild(default: Any, data: Any, where: str) -> Any:
         names = default._fields if hasattr(default, "_asdict") else [f.name for f in fields(kind)]
         unknown = sorted(set(data) - set(names))
         if unknown:
-            raise ValueError(f"unknown field(s) {unknown} in {where}; valid: {list(names)}")
+            raise ValueError(unknown_names("field", unknown, names, where))
         parts = {k: _rebuild(getattr(default, k), data[k], f"{where}.{k}") for k in data}
         return (
             default._replace(**parts) if hasattr(default, "_asdict") else replace(default, **parts)

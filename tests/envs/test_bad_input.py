@@ -65,6 +65,66 @@ def test_bad_constructor_kwarg_raises_in_vector_env(kwargs, word):
         make_vec(GEAR_ID, **kwargs)
 
 
+def test_unknown_kwarg_message_lists_the_valid_ones_and_suggests_the_closest():
+    """Item 11: a readable list (no ``*[`` of an f-string) and "did you mean"."""
+    from tracked_env.config import KWARGS
+
+    with pytest.raises(ValueError) as e:
+        gym.make(TRACKS_ID, corner_radious=10.0, zzz=1)
+    msg = str(e.value)
+    assert "unknown env kwargs 'corner_radious' (did you mean 'corner_radius'?), 'zzz';" in msg
+    assert msg.endswith("valid: " + ", ".join(("config", *KWARGS)))
+    assert "*" not in msg and "[" not in msg
+
+
+def test_unknown_reset_option_suggests_the_closest():
+    env = gym.make(TRACKS_ID)
+    with pytest.raises(ValueError, match=r"'corner_raduis' \(did you mean 'corner_radius'\?\)"):
+        env.reset(seed=0, options={"corner_raduis": 10.0})
+
+
+#: (env id, a setting its action mode does not use): the row's ``modes`` say so
+UNUSED = [
+    (TRACKS_ID, {"throttle_levels": 3}),
+    (TRACKS_ID, {"third_gear_ratio": "table"}),
+    (GEAR_ID, {"max_track_speed": 12.0}),
+]
+
+
+@pytest.mark.parametrize("env_id,kwargs", UNUSED, ids=str)
+def test_a_setting_the_action_mode_does_not_use_is_refused(env_id, kwargs):
+    """Item 11: ``throttle_levels=3`` on the tracks env was accepted silently (as the
+    gear-only reset option never was); single and vector env alike."""
+    (name,) = kwargs
+    mode = "tracks" if env_id == TRACKS_ID else "gear"
+    word = rf"{name} is used by \w+ actions only, not by this env's '{mode}' actions"
+    with pytest.raises(ValueError, match=word):
+        gym.make(env_id, **kwargs)
+    with pytest.raises(ValueError, match=word):
+        make_vec(env_id, **kwargs)
+    other = GEAR_ID if env_id == TRACKS_ID else TRACKS_ID
+    gym.make(other, **kwargs).close()  # the mode that uses it takes it
+
+
+def test_the_mode_check_follows_the_table_rows():
+    """Which settings are mode-specific is data: each row's ``modes``."""
+    from tracked_env.config import ACTION_MODES, SETTINGS, check_modes
+
+    only = {s.name: s.modes for s in SETTINGS if s.modes != ACTION_MODES}
+    assert only == {
+        "max_track_speed": ("tracks",),
+        "throttle_levels": ("gear",),
+        "third_gear_ratio": ("gear",),
+    }
+    for s in SETTINGS:
+        for mode in ACTION_MODES:
+            if mode in s.modes:
+                check_modes([s.name], mode)
+            else:
+                with pytest.raises(ValueError, match=s.name):
+                    check_modes([s.name], mode)
+
+
 @pytest.mark.filterwarnings("ignore:.*render_mode")
 def test_bad_render_mode_raises():
     with pytest.raises(ValueError, match="render_mode"):

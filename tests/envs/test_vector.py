@@ -351,14 +351,14 @@ def test_sb3_adapter_with_monitor_reports_episodes():
 
 @pytest.fixture
 def sb3_vec():
-    vec = make_vec_env(GEAR_ID, n_envs=3, seed=0, monitor=False, max_track_speed=12.0)
+    vec = make_vec_env(GEAR_ID, n_envs=3, seed=0, monitor=False, road_width=9.0)
     vec.reset()
     yield vec
     vec.close()
 
 
 def test_sb3_get_attr(sb3_vec):
-    single = gym.make(GEAR_ID, max_track_speed=12.0)
+    single = gym.make(GEAR_ID, road_width=9.0)
     assert sb3_vec.get_attr("render_mode") == [None] * 3
     cfgs = sb3_vec.get_attr("cfg")
     assert len(cfgs) == 3 and all(c == single.unwrapped.cfg for c in cfgs)
@@ -368,7 +368,7 @@ def test_sb3_get_attr(sb3_vec):
 
 def test_sb3_get_attr_spaces_are_per_env(sb3_vec):
     """SB3's ``get_attr`` returns each sub-env's attribute: the single-env spaces."""
-    single = gym.make(GEAR_ID, max_track_speed=12.0)
+    single = gym.make(GEAR_ID, road_width=9.0)
     assert sb3_vec.get_attr("observation_space") == [single.observation_space] * 3
     assert sb3_vec.get_attr("action_space", indices=[1]) == [single.action_space]
 
@@ -403,7 +403,7 @@ def test_sb3_seed_applies_at_next_reset(sb3_vec):
     assert sb3_vec.seed(100) == [100, 101, 102]
     obs = sb3_vec.reset()
     for i in range(3):
-        o, _ = gym.make(GEAR_ID, max_track_speed=12.0).reset(seed=100 + i)
+        o, _ = gym.make(GEAR_ID, road_width=9.0).reset(seed=100 + i)
         np.testing.assert_array_equal(obs[i], o)
     # seeds are used once: a plain reset continues each env's generator
     again = sb3_vec.reset()
