@@ -215,13 +215,25 @@ class ThirdGearRatio:
 
 @dataclass(frozen=True)
 class Vehicle:
+    """A :class:`VehicleParams`, or a mapping of the groups' fields that differ from
+    the CVR(T)'s defaults (``{"hull": {"cg_height": 1.3}}``, as YAML or ``--env-kwargs
+    vehicle.hull.cg_height=1.3`` give it); unknown names raise, listing the valid."""
+
     def __call__(self, name: str, value: Any) -> VehicleParams:
+        if isinstance(value, Mapping):
+            value = _rebuild(VehicleParams(), value, name)
         if not isinstance(value, VehicleParams):
-            raise ValueError(f"{name} must be a VehicleParams, got {type(value).__name__}")
+            raise ValueError(
+                f"{name} must be a VehicleParams or a mapping of its fields "
+                f"(e.g. {{'hull': {{'cg_height': 1.3}}}}), got {type(value).__name__}"
+            )
         return validate(value)
 
     def describe(self) -> str:
-        return "`tracked_env.physics.VehicleParams`"
+        return (
+            "`tracked_env.physics.VehicleParams`, or a mapping of the fields to change, "
+            "`{'hull': {'cg_height': 1.3}}` (CLI: `vehicle.hull.cg_height=1.3`)"
+        )
 
 
 @dataclass(frozen=True)
@@ -678,6 +690,50 @@ def check_corner_radius(radius: float, cfg: EnvConfig) -> float:
 # ---------------------------------------------------------------- constructor kwargs
 
 
+def expand_dotted(kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """``kwargs`` with dotted keys folded into the settings they name: each key's
+    head is a kwarg or a config path (``vehicle`` for ``vehicle_params``,
+    ``course.road_width``, ``reward.finish``), the rest a path into a mapping value.
+
+    ``{"vehicle.hull.cg_height": 1.3}`` -> ``{"vehicle_params": {"hull": {"cg_height":
+    1.3}}}``; dotted keys into one setting merge (also into a value given whole, a
+    ``VehicleParams`` becoming its mapping). Every CLI's ``--env-kwargs`` and
+    :func:`make_config` (so ``gymnasium.make``) pass their kwargs through here.
+    """
+    heads = dict(SETTINGS_BY_NAME)
+    for st in SETTINGS:
+        heads.setdefault(".".join(x for x in (st.section, st.attr) if x), st)
+    out = {k: v for k, v in kwargs.items() if "." not in k}
+    for key, value in kwargs.items():
+        if "." not in key:
+            continue
+        parts = key.split(".")
+        n = next((n for n in (2, 1) if ".".join(parts[:n]) in heads), 0)
+        if not n:
+            raise ValueError(unknown_names("setting", [parts[0]], heads, repr(key)))
+        name, rest = heads[".".join(parts[:n])].name, parts[n:]
+        if not rest:
+            if name in out:
+                raise ValueError(f"{name} is given twice (as {key!r} too)")
+            out[name] = value
+            continue
+        tree = out.get(name, {})
+        if not isinstance(tree, Mapping):
+            if not (hasattr(tree, "_asdict") or hasattr(tree, "__dataclass_fields__")):
+                raise ValueError(f"{key!r} goes into {name}, which is given as {tree!r}")
+            tree = _plain(tree)  # a VehicleParams given whole: its fields, to merge into
+        tree = out[name] = _merged(tree, rest, value)
+    return out
+
+
+def _merged(tree: Mapping, path: list[str], value: Any) -> dict:
+    """A copy of nested ``tree`` with ``path`` set to ``value``."""
+    out = dict(tree)
+    head, *rest = path
+    out[head] = _merged(out.get(head, {}), rest, value) if rest else value
+    return out
+
+
 def make_config(
     action_mode: str = "tracks", config: EnvConfig | Mapping | None = None, **kwargs: Any
 ) -> EnvConfig:
@@ -685,8 +741,10 @@ def make_config(
 
     ``config``: a whole configuration (an :class:`EnvConfig`, or a mapping as
     :func:`config_from_dict` takes, e.g. a loaded YAML file); ``kwargs`` (the table's
-    names, :data:`KWARGS`) are applied on top of it.
+    names, :data:`KWARGS`, or dotted keys as :func:`expand_dotted` takes them) are
+    applied on top of it.
     """
+    kwargs = expand_dotted(kwargs)
     if action_mode not in ACTION_MODES:
         raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
     unknown = sorted(set(kwargs) - set(SETTINGS_BY_NAME))
@@ -853,6 +911,8 @@ def _rebuild(default: Any, data: Any, where: str) -> Any:
         )
     if isinstance(default, tuple) and isinstance(data, list):
         return tuple(data)
+    if isinstance(default, float) and _is_number(data):
+        return float(data)  # YAML's 1 for 1.0: the physics' parameter types stay float
     return data
 
 

@@ -27,6 +27,8 @@ from typing import Any
 
 import yaml
 
+from tracked_env.config import expand_dotted
+
 #: The zoo's keys that are not PPO arguments.
 ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "env_wrapper")
 #: PPO arguments a hyperparameter file may set (the rest are the run's, not the file's).
@@ -205,7 +207,9 @@ def ppo_kwargs(hyperparams: Mapping[str, Any]) -> dict[str, Any]:
 
 def parse_env_kwargs(items: list[str] | None) -> dict[str, Any]:
     """``["k=v", ...]`` to a dict, each value read as a YAML scalar or list (as the zoo's
-    ``--env-kwargs``): ``target_speed=[3, 6]``, ``mu=0.3``, ``direction=left``."""
+    ``--env-kwargs``): ``target_speed=[3, 6]``, ``mu=0.3``, ``direction=left``; dotted
+    keys (``vehicle.hull.cg_height=1.3``) folded into nested settings
+    (:func:`tracked_env.config.expand_dotted`)."""
     out: dict[str, Any] = {}
     for item in items or []:
         key, eq, text = item.partition("=")
@@ -215,7 +219,7 @@ def parse_env_kwargs(items: list[str] | None) -> dict[str, Any]:
             out[key.strip()] = yaml.safe_load(text)
         except yaml.YAMLError as e:
             raise ValueError(f"--env-kwargs: cannot read the value of {item!r} ({e})") from None
-    return out
+    return expand_dotted(out)
 
 
 def plain(value: Any) -> Any:

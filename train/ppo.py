@@ -82,7 +82,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", type=Path, metavar="DIR", help="continue the run saved in DIR")
     p.add_argument(
         "--env-kwargs", nargs="+", metavar="K=V", default=None,
-        help="env kwargs, values read as YAML (e.g. corner_radius=40 initial_speed=[3,5])",
+        help="env kwargs, values read as YAML (e.g. corner_radius=40 initial_speed=[3,5] "
+        "vehicle.hull.cg_height=1.3)",
     )  # fmt: skip
     p.add_argument("--eval-episodes", type=int, default=200, help="final evaluation (0: none)")
     p.add_argument("--eval-seed", type=int, default=DEFAULT_EVAL_SEED, help="its first seed")

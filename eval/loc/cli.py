@@ -27,7 +27,7 @@ import tracked_env  # noqa: F401  (registers the ids)
 from agents import load_driver, parse_spec
 from agents.ppo import model_files, run_config
 from tracked_env.cluster import RayUnavailable
-from tracked_env.config import EnvConfig
+from tracked_env.config import EnvConfig, expand_dotted
 
 from . import plots
 from .conditions import SETS, Condition, check_conditions, conditions_of, named_set, parse_grid
@@ -40,13 +40,15 @@ ENV_OF_KIND = {"path": "CVRT-Corner-v0", "gear": "CVRT-CornerGear-v0"}
 
 
 def parse_env_kwargs(items: list[str]) -> dict:
+    """``["k=v", ...]``, values read as YAML, dotted keys (``vehicle.hull.cg_height=1.3``)
+    folded into nested settings (:func:`tracked_env.config.expand_dotted`)."""
     out = {}
     for item in items:
         key, eq, text = item.partition("=")
         if not eq or not key:
             raise ValueError(f"--env-kwargs item {item!r} must be key=value")
         out[key] = yaml.safe_load(text)
-    return out
+    return expand_dotted(out)
 
 
 def driver_env(spec: str, env: str | None) -> str:
@@ -121,7 +123,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=50, help="episodes per driver and condition")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", type=Path, required=True)
-    p.add_argument("--env-kwargs", nargs="*", default=[], metavar="KEY=VALUE")
+    p.add_argument(
+        "--env-kwargs", nargs="*", default=[], metavar="KEY=VALUE",
+        help="env kwargs, values read as YAML; dotted keys reach into vehicle parameters "
+        "(e.g. friction_cell=0.5 vehicle.hull.cg_height=1.3)",
+    )  # fmt: skip
     p.add_argument(
         "--slots", type=int, default=256, help="episodes run at once in the native vector env"
     )

@@ -26,6 +26,7 @@ from tracked_env.config import (
     config_from_dict,
     config_to_dict,
     corner_radius_margin,
+    expand_dotted,
     from_yaml,
     make_config,
     parse_options,
@@ -238,6 +239,82 @@ def test_config_from_dict_fills_missing_fields_with_defaults():
     assert cfg == dataclasses.replace(
         EnvConfig(), course=dataclasses.replace(CourseConfig(), road_width=8.0)
     )
+
+
+# ---------------------------------------------------------------- vehicle parameters
+
+
+def test_vehicle_params_take_a_nested_mapping_of_the_fields_to_change():
+    """Item 13: ``--env-kwargs vehicle_params=...`` gave a dict, refused until now; the
+    fields not named keep the CVR(T)'s values, and YAML's ints become the floats the
+    kernel's parameter types are."""
+    cfg = make_config("tracks", vehicle_params={"hull": {"cg_height": 1.3, "mass": 8000}})
+    want = VehicleParams()._replace(hull=VehicleParams().hull._replace(cg_height=1.3, mass=8000.0))
+    assert cfg.vehicle == want
+    assert type(cfg.vehicle.hull.mass) is float
+    env = gym.make(TRACKS_ID, vehicle_params={"hull": {"cg_height": 1.3}})
+    assert env.unwrapped.task.batch.params.hull.cg_height == 1.3
+    assert make_config("tracks", vehicle_params={}).vehicle == VehicleParams()
+
+
+@pytest.mark.parametrize(
+    "value,words",
+    [
+        ({"hul": {}}, ["'hul' (did you mean 'hull'?) in vehicle_params", "valid: hull, "]),
+        (
+            {"hull": {"cg_heigth": 1.3}},
+            ["'cg_heigth' (did you mean 'cg_height'?) in vehicle_params.hull", "cg_height"],
+        ),
+        ({"hull": 1.3}, ["vehicle_params.hull must be a mapping"]),
+        ({"hull": {"cg_height": -1.0}}, ["HullParams.cg_height"]),
+        ({"hull": {"cg_height": "high"}}, ["HullParams.cg_height", "finite number"]),
+        (3, ["vehicle_params must be a VehicleParams or a mapping", "cg_height"]),
+    ],
+)
+def test_a_bad_vehicle_mapping_names_the_field_and_the_valid_ones(value, words):
+    with pytest.raises(ValueError) as e:
+        make_config("tracks", vehicle_params=value)
+    for w in words:
+        assert w in str(e.value)
+
+
+def test_dotted_keys_fold_into_the_settings_they_name():
+    """``vehicle.hull.cg_height=1.3`` (every CLI's ``--env-kwargs``): the head is a
+    kwarg or a config path (``vehicle`` is where ``vehicle_params`` lives)."""
+    assert expand_dotted({"vehicle.hull.cg_height": 1.3, "vehicle.track.sprocket_radius": 0.3}) == {
+        "vehicle_params": {"hull": {"cg_height": 1.3}, "track": {"sprocket_radius": 0.3}}
+    }
+    assert expand_dotted({"vehicle_params.hull.mass": 8000.0}) == {
+        "vehicle_params": {"hull": {"mass": 8000.0}}
+    }
+    assert expand_dotted({"course.road_width": 9.0, "reward.finish": 30.0, "friction": 0.5}) == {
+        "road_width": 9.0,
+        "reward_finish": 30.0,
+        "friction": 0.5,
+    }
+    # into a VehicleParams given whole: merged field by field
+    heavy = VehicleParams()._replace(hull=VehicleParams().hull._replace(mass=9000.0))
+    merged = make_config("tracks", vehicle_params=heavy, **{"vehicle.hull.cg_height": 1.3})
+    assert merged.vehicle.hull == heavy.hull._replace(cg_height=1.3)
+
+
+def test_dotted_keys_work_as_gymnasium_make_kwargs():
+    env = gym.make(TRACKS_ID, **{"vehicle.hull.cg_height": 1.3, "course.road_width": 9.0})
+    assert env.unwrapped.cfg.vehicle.hull.cg_height == 1.3
+    assert env.unwrapped.cfg.course.road_width == 9.0
+
+
+@pytest.mark.parametrize(
+    "kwargs,word",
+    [
+        ({"vehicl.hull.cg_height": 1.3}, "'vehicl' (did you mean 'vehicle'?)"),
+        ({"road_width": 8.0, "course.road_width": 9.0}, "road_width is given twice"),
+        ({"road_width": 8.0, "road_width.x": 9.0}, "goes into road_width"),
+    ],
+)
+def test_bad_dotted_keys_raise_naming_them(kwargs, word):
+    with pytest.raises(ValueError, match=re.escape(word)):
+        expand_dotted(kwargs)
 
 
 # ---------------------------------------------------------------- the README's list

@@ -25,6 +25,7 @@ from eval.loc.cli import main
         (["--env", "CVRT-Nope-v0"], "Nope"),
         (["--env-kwargs", "grip=1"], "grip"),  # unknown env kwarg
         (["--env-kwargs", "road_width=1"], "road_width"),  # out of range
+        (["--env-kwargs", "vehicle.hull.cg_heigth=1.3"], "did you mean 'cg_height'"),
         (["--episodes", "0"], "--episodes"),
         (["--slots", "0"], "--slots"),
     ],

@@ -82,3 +82,13 @@ def test_env_kwargs_are_yaml_values():
     }
     with pytest.raises(ValueError, match="'oops' is not key=value"):
         parse_env_kwargs(["oops"])
+
+
+def test_env_kwargs_dotted_keys_reach_the_vehicle_parameters():
+    """Item 13: ``vehicle.hull.cg_height=1.3`` on the command line, as eval.loc's."""
+    from eval.loc.cli import parse_env_kwargs as loc_parse
+
+    items = ["vehicle.hull.cg_height=1.3", "vehicle.hull.mass=8000", "friction=0.5"]
+    want = {"vehicle_params": {"hull": {"cg_height": 1.3, "mass": 8000}}, "friction": 0.5}
+    assert parse_env_kwargs(items) == want
+    assert loc_parse(items) == want
