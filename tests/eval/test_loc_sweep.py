@@ -242,3 +242,24 @@ def test_a_sweep_is_refused_once_its_ppo_model_changed(tmp_path, capsys):
     capsys.readouterr()
     assert main(argv) == 2
     assert "another sweep" in capsys.readouterr().err
+
+
+def test_a_vehicle_parameter_study_through_dotted_env_kwargs(tmp_path):
+    """Item 13, the README's parameter study in small: ``--env-kwargs
+    vehicle.hull.cg_height=1.3`` reaches the physics (recorded nested in the run
+    header) and the path driver, 100% successful on the dry 15 m corner at 10 m/s
+    with Table 2's 0.9 m, rolls the raised vehicle over (README: 2% success, 78
+    rollovers in 100 episodes; here 20, seed 0, with bounds far from the measured)."""
+
+    def run(out, *kwargs):
+        argv = ["--driver", "path", "--grid", "friction=0.84", "radius=15", "speed=10"]
+        argv += ["--episodes", "20", "--out", str(out), "--no-progress", "--paths", "0"]
+        assert main([*argv, *kwargs]) == 0
+        return json.loads((out / "results.json").read_text())
+
+    default = run(tmp_path / "a")
+    high = run(tmp_path / "b", "--env-kwargs", "vehicle.hull.cg_height=1.3")
+    assert high["header"]["env_kwargs"] == {"vehicle_params": {"hull": {"cg_height": 1.3}}}
+    (a,), (b,) = default["rows"], high["rows"]
+    assert a["success_rate"] >= 0.9 and a["rollover"] == 0
+    assert b["success_rate"] <= 0.3 and b["rollover"] >= 10
