@@ -1,15 +1,20 @@
 """Headless top-down frames: road, friction, hull and tracks, recent path, a readout.
 
 Drawn with Pillow (a matplotlib dependency) into an RGB array; no display needed.
-The view follows the vehicle; colours show friction (light: dry, blue: slippery).
+The view follows the vehicle; colours show friction on the road (light: dry, blue:
+slippery; a legend says which is which), grass beside it; a grid every
+:data:`GRID_M` metres on the ground off the road (all of it on open ground) shows
+speed and distance.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import math
+from pathlib import Path
 
 import numpy as np
-from PIL import Image, ImageDraw
+from PIL import Image, ImageDraw, ImageFont
 
 from . import course as C
 from .physics import layout as L
@@ -25,6 +30,13 @@ HULL_OVERHANG = 0.9
 GRASS = np.array([70, 110, 60], dtype=np.float64)
 DRY = np.array([190, 185, 175], dtype=np.float64)  # mu >= 0.9
 WET = np.array([40, 90, 200], dtype=np.float64)  # mu <= 0.1
+#: [m] grid spacing on the ground, and the share of the ground's brightness its lines keep
+GRID_M = 5.0
+GRID_SHADE = 0.8
+#: [m] the road drawn on beyond each end of the course, as far as any view reaches
+ROAD_RUN_ON = 100.0
+#: [px] text line height of the readout and the legend
+LINE = 15
 
 
 def friction_colour(mu: np.ndarray) -> np.ndarray:
@@ -33,45 +45,121 @@ def friction_colour(mu: np.ndarray) -> np.ndarray:
     return WET + t * (DRY - WET)
 
 
+#: :func:`friction_colour` at 256 levels over mu 0.1..0.9, as uint8: a frame looks its
+#: friction up here (a level is 0.003 of mu, under one unit of colour), several times
+#: cheaper than the float blend over every pixel
+FRICTION_LUT = friction_colour(np.linspace(0.1, 0.9, 256)).round().astype(np.uint8)
+
+
+def friction_pixels(mu: np.ndarray) -> np.ndarray:
+    """uint8 RGB (..., 3) of friction coefficients ``mu`` (...), from :data:`FRICTION_LUT`."""
+    level = np.clip((mu - 0.1) * (255 / 0.8) + 0.5, 0.0, 255.0).astype(np.uint8)
+    return FRICTION_LUT[level]
+
+
+def _font() -> ImageFont.ImageFont | ImageFont.FreeTypeFont:
+    """A monospaced font: matplotlib's DejaVu Sans Mono (Pillow's default TrueType font
+    draws a space 2 px wide, so "R 0.76" read "R0.76"), else Pillow's bitmap font."""
+    spec = importlib.util.find_spec("matplotlib")
+    for where in spec.submodule_search_locations if spec else []:
+        ttf = Path(where) / "mpl-data" / "fonts" / "ttf" / "DejaVuSansMono.ttf"
+        if ttf.exists():
+            return ImageFont.truetype(str(ttf), 11)
+    # Pillow's bitmap font (load_default gave it before Pillow 10.1)
+    return getattr(ImageFont, "load_default_imagefont", ImageFont.load_default)()
+
+
+def friction_legend(font) -> Image.Image:
+    """The friction colour scale (0.1 to 0.9, where the colours stop changing) and the
+    grid spacing, as a small image to paste on every frame."""
+    w, bar = 176, 120
+    img = Image.new("RGB", (w, 3 * LINE + 4), (0, 0, 0))
+    draw = ImageDraw.Draw(img)
+    draw.text((4, 2), f"friction mu     grid {GRID_M:g} m", fill=(255, 255, 255), font=font)
+    x0, y0 = 12, LINE + 4
+    ramp = FRICTION_LUT[np.linspace(0, 255, bar).round().astype(int)]
+    img.paste(Image.fromarray(np.repeat(ramp[None], 8, axis=0)), (x0, y0))
+    for mu in (0.1, 0.5, 0.9):
+        x = x0 + round((mu - 0.1) / 0.8 * (bar - 1))
+        draw.line([(x, y0 + 8), (x, y0 + 10)], fill=(255, 255, 255))
+        draw.text((x - 8, y0 + 11), f"{mu:.1f}", fill=(255, 255, 255), font=font)
+    return img
+
+
+def road_outline(centreline: np.ndarray, half_width: float) -> np.ndarray:
+    """(2M + 2, 2) [m]: the road's polygon around ``centreline`` (M, 2), its left edge
+    then its right edge back, each end run on straight by :data:`ROAD_RUN_ON` (the
+    road goes on beyond the course, as the projection that judges departures does)."""
+    c = np.asarray(centreline, dtype=np.float64)
+    d = np.gradient(c, axis=0)
+    d /= np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
+    c = np.concatenate([c[:1] - ROAD_RUN_ON * d[:1], c, c[-1:] + ROAD_RUN_ON * d[-1:]])
+    d = np.concatenate([d[:1], d, d[-1:]])
+    normal = np.stack([-d[:, 1], d[:, 0]], axis=1)
+    return np.concatenate([c + half_width * normal, (c - half_width * normal)[::-1]])
+
+
 class Renderer:
     """Draws frames of one vehicle of a :class:`~tracked_env.task.CornerTask`."""
 
     def __init__(self, size: int = FRAME_SIZE, px_per_m: float = PX_PER_M):
         self.size = size
         self.scale = px_per_m
+        self.font = _font()
+        self.legend = friction_legend(self.font)
 
     def frame(self, task, i: int, path: np.ndarray) -> np.ndarray:
         s = task.batch.states[i]
         cx, cy = s[L.X], s[L.Y]
         half = self.size / (2 * self.scale)
-        # background at half resolution: friction on the road, grass off it
+        # friction at half resolution (its cells are 10 px or more)
         n = self.size // 2
         g = (np.arange(n) + 0.5) / n * 2 * half
         xs = cx - half + g[None, :].repeat(n, 0)
         ys = cy + half - g[:, None].repeat(n, 1)  # image rows run down = world y falls
         fmap = task.batch.maps[i]
-        rgb = friction_colour(fmap.mu_at(xs, ys))
-        if not task.open:
-            ss = np.empty(xs.size)
-            ee = np.empty(xs.size)
-            C.project_points(task.state.courses[i], xs.ravel().copy(), ys.ravel().copy(), ss, ee)
-            off = (np.abs(ee) > 0.5 * task.state.courses[i, C.WIDTH]).reshape(n, n)
-            rgb[off] = 0.55 * rgb[off] + 0.45 * GRASS
-        img = Image.fromarray(rgb.astype(np.uint8)).resize((self.size, self.size), Image.NEAREST)
-        draw = ImageDraw.Draw(img)
+        rgb = friction_pixels(fmap.mu_at(xs, ys))
+        friction = Image.fromarray(rgb).resize((self.size, self.size), Image.NEAREST)
 
         def px(x, y):
             return ((x - cx + half) * self.scale, (cy + half - y) * self.scale)
 
-        if not task.open:
+        if task.open:  # the whole ground is drivable: friction everywhere, gridded
+            img = Image.fromarray(self._gridded(np.array(friction), cx, cy, half))
+        else:  # friction on the road alone, cut out at full resolution; grass beside
+            grass = np.empty((self.size, self.size, 3), dtype=np.uint8)
+            grass[:] = GRASS
+            img = Image.fromarray(self._gridded(grass, cx, cy, half))
             line = C.centreline(task.state.courses[i], step=1.0)
+            road = Image.new("L", img.size, 0)
+            outline = road_outline(line, 0.5 * task.state.courses[i, C.WIDTH])
+            ImageDraw.Draw(road).polygon([px(x, y) for x, y in outline], fill=255)
+            img.paste(friction, (0, 0), road)
+        draw = ImageDraw.Draw(img)
+        if not task.open:
             pts = [px(x, y) for x, y in line]
             draw.line(pts, fill=(250, 250, 250), width=1)
         if len(path) > 1:
             draw.line([px(x, y) for x, y in path[-400:]], fill=(230, 60, 40), width=2)
         self._vehicle(draw, px, s, task.cfg.vehicle.suspension)
         self._readout(draw, task, i)
+        img.paste(self.legend, (4, self.size - 4 - self.legend.height))
         return np.asarray(img, dtype=np.uint8).copy()
+
+    def _gridded(self, ground: np.ndarray, cx: float, cy: float, half: float) -> np.ndarray:
+        """``ground`` (size, size, 3) uint8 with lines every :data:`GRID_M` m of world
+        x and y (fixed to the ground: they stream past at the vehicle's speed)."""
+
+        def lines(lo: float) -> np.ndarray:
+            k = np.arange(math.ceil(lo / GRID_M), math.floor((lo + 2 * half) / GRID_M) + 1)
+            at = ((k * GRID_M - lo) * self.scale).astype(int)
+            return at[(at >= 0) & (at < self.size)]
+
+        cols = lines(cx - half)
+        rows = self.size - 1 - lines(cy - half)  # image rows run down
+        ground[:, cols] = ground[:, cols] * GRID_SHADE
+        ground[rows, :] = ground[rows, :] * GRID_SHADE
+        return ground
 
     def _vehicle(self, draw, px, s, susp) -> None:
         """Hull and tracks: the tracks' ground run (``ground_length``) centred at
@@ -101,7 +189,7 @@ class Renderer:
             f"speed {speed:5.2f} m/s ({3.6 * speed:5.1f} km/h)",
             f"side slip {math.degrees(o[L.SIDE_SLIP]):6.1f} deg   "
             f"roll {math.degrees(s[L.PHI]):5.1f} deg",
-            f"mu under tracks L {o[L.MU_L]:.2f}  R {o[L.MU_R]:.2f}",
+            f"mu under tracks  left {o[L.MU_L]:.2f}  right {o[L.MU_R]:.2f}",
             f"t {task.batch.sim_time[i]:5.1f} s   progress {task.state.progress[i]:6.1f} m",
         ]
         if task.cfg.action_mode == "gear":
@@ -109,6 +197,6 @@ class Renderer:
             lines.insert(1, f"gear {ep.gear[i]}  steer {steer}  throttle {ep.throttle[i]:.2f}")
         if ep.loss_of_control[i] is not None:
             lines.append(f"LOSS OF CONTROL: {ep.loss_of_control[i]}")
-        draw.rectangle([4, 4, 330, 8 + 14 * len(lines)], fill=(0, 0, 0))
+        draw.rectangle([4, 4, 330, 8 + LINE * len(lines)], fill=(0, 0, 0))
         for k, text in enumerate(lines):
-            draw.text((8, 6 + 14 * k), text, fill=(255, 255, 255))
+            draw.text((8, 6 + LINE * k), text, fill=(255, 255, 255), font=self.font)

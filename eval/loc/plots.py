@@ -11,6 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 from agents import wilson_interval  # noqa: E402
 
@@ -106,8 +107,8 @@ def loss_paths(episodes: list[dict], path: Path) -> bool:
         return False
     cols = min(3, len(episodes))
     rows_n = (len(episodes) + cols - 1) // cols
-    fig, axes = plt.subplots(rows_n, cols, figsize=(4.2 * cols, 4.0 * rows_n), squeeze=False)
-    for ax, ep in zip(axes.flat, episodes, strict=False):
+    fig, axes = plt.subplots(rows_n, cols, figsize=(4.2 * cols, 4.0 * rows_n + 0.4), squeeze=False)
+    for k, (ax, ep) in enumerate(zip(axes.flat, episodes, strict=False)):
         c = np.asarray(ep["centreline"])
         d = np.gradient(c, axis=0)
         normal = np.stack([-d[:, 1], d[:, 0]], axis=1) / np.maximum(np.hypot(*d.T), 1e-9)[:, None]
@@ -121,9 +122,24 @@ def loss_paths(episodes: list[dict], path: Path) -> bool:
         ax.plot(p[-1, 0], p[-1, 1], marker=marker, color=colour, ms=10, mew=2, ls="none")
         ax.set_aspect("equal")
         ax.set_title(f"{ep['driver']}: {ep['kind']}\n{ep['condition']}", fontsize=8)
+        ax.set_xlabel("x [m]", fontsize=8)
+        if k % cols == 0:
+            ax.set_ylabel("y [m]", fontsize=8)
     for ax in list(axes.flat)[len(episodes) :]:
         ax.axis("off")
-    fig.tight_layout()
+    handles = [
+        Line2D([], [], color="0.4", lw=1, label="road edge"),
+        Line2D([], [], color="0.7", lw=0.8, ls="--", label="centreline"),
+        Line2D([], [], color="tab:blue", lw=1.4, label="path"),
+    ]
+    for kind, (colour, marker) in KIND_STYLE.items():
+        if any(ep["kind"] == kind for ep in episodes):
+            label = kind.replace("_", " ")
+            handles.append(
+                Line2D([], [], color=colour, marker=marker, ms=8, mew=2, ls="none", label=label)
+            )
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.4 / fig.get_figheight(), 1, 1))
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return True

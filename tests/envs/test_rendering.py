@@ -196,3 +196,112 @@ def test_record_video_writes_an_mp4_at_the_env_pace(tmp_path):
     assert clip.duration == pytest.approx((steps + 1) / 10, abs=0.11)  # one frame's slack
     assert clip.get_frame(1.0).shape == (600, 600, 3)
     clip.close()
+
+
+# ---------------------------------------------------------------- newcomer issue item 16
+
+
+def _pixel_world(env, size=600, scale=10.0):
+    """World (x, y) [m] of every pixel centre of the frame env renders now (600, 600)."""
+    s = env.unwrapped.task.batch.states[0]
+    half = size / (2 * scale)
+    g = (np.arange(size) + 0.5) / scale
+    return np.meshgrid(s[0] - half + g, s[1] + half - g)  # rows run down = world y falls
+
+
+def _shades(colour) -> np.ndarray:
+    """``colour`` and its grid shades (one line, and two crossing), as drawn in uint8."""
+    from tracked_env.rendering import GRID_SHADE
+
+    once = (np.asarray(colour, np.uint8) * GRID_SHADE).astype(np.uint8)
+    return np.array([colour, once, (once * GRID_SHADE).astype(np.uint8)], np.uint8)
+
+
+def _is_one_of(pixels: np.ndarray, colours: np.ndarray) -> np.ndarray:
+    return np.any(np.all(pixels[:, None, :] == colours[None], axis=-1), axis=1)
+
+
+@pytest.mark.parametrize("mu", [0.1, 0.9])
+def test_friction_is_drawn_on_the_road_only_with_a_clean_edge(mu):
+    """The friction colour fills the road and stops at its edge: every pixel centre
+    more than 0.15 m (1.5 px) outside the edge is grass (or a grid line on it), every
+    one more than 0.15 m inside is the road's friction colour, whatever the friction
+    (it spilt onto the verge, blended, in 2 px steps). The edge: the centreline (its
+    straights unbounded, as the departure rule has it) +-3.5 m, from dense points."""
+    from scipy.spatial import cKDTree
+
+    from tracked_env import course as C
+    from tracked_env.rendering import GRASS, friction_pixels
+
+    env = gym.make(TRACKS_ID, render_mode="rgb_array", friction=mu)
+    env.reset(seed=0, options={"corner_radius": 8.0, "initial_speed": 2.0})
+    frame = env.render()
+    course = env.unwrapped.task.state.courses[0]
+    line = C.centreline(course, step=0.02)
+    run = np.linspace(0.0, 100.0, 5001)[:, None]
+    back = line[0] - run * (line[1] - line[0]) / np.hypot(*(line[1] - line[0]))
+    ahead = line[-1] + run * (line[-1] - line[-2]) / np.hypot(*(line[-1] - line[-2]))
+    x, y = _pixel_world(env)
+    dist, _ = cKDTree(np.concatenate([back, line, ahead])).query(np.stack([x, y], -1))
+    band = np.zeros(frame.shape[:2], bool)
+    band[90:540] = True  # clear of the readout (top) and the legend (bottom)
+    edge = 0.5 * course[C.WIDTH]
+    outside = band & (dist > edge + 0.15)
+    inside = band & (dist < edge - 0.15) & (dist > 1.6)  # clear of the hull, path, line
+    assert outside.sum() > 50_000 and inside.sum() > 20_000  # not passing vacuously
+    grass = _shades(GRASS.astype(np.uint8))
+    assert _is_one_of(frame[outside], grass).all()
+    road = friction_pixels(np.array(mu))
+    assert (frame[inside] == road).all()
+    env.close()
+
+
+def test_open_ground_has_a_grid_fixed_to_the_ground():
+    """Lines every 5 m (50 px), which stream past as the vehicle drives: after the
+    vehicle moves dx, they sit dx * 10 px further left (mod 50), to a pixel."""
+    from tracked_env.rendering import GRID_M, PX_PER_M, friction_pixels
+
+    env = gym.make(TRACKS_ID, render_mode="rgb_array", course="open", friction=0.5)
+    env.reset(seed=0, options={"initial_speed": 6.0})
+    spacing = round(GRID_M * PX_PER_M)
+    shaded = _shades(friction_pixels(np.array(0.5)))[1]
+
+    def line_columns():
+        row = env.render()[200]  # clear of the readout, the legend and the vehicle
+        return np.flatnonzero(np.all(row == shaded, axis=-1))
+
+    x0 = env.unwrapped.task.batch.states[0, 0]
+    first = line_columns()
+    assert len(first) >= 10 and set(np.diff(first)) == {spacing}
+    for _ in range(7):
+        env.step(np.array([0.4, 0.4], np.float32))
+    moved = (env.unwrapped.task.batch.states[0, 0] - x0) * PX_PER_M
+    assert moved > 20  # the vehicle went some way, not a whole spacing by chance
+    later = line_columns()
+    shift = (first[0] - later[0]) % spacing
+    assert abs(shift - moved % spacing) <= 1 or abs(abs(shift - moved % spacing) - spacing) <= 1
+    env.close()
+
+
+def test_frame_has_a_friction_legend():
+    """Bottom left: the scale from the wettest colour (mu 0.1) to the driest (0.9),
+    neither of which the ground at mu 0.5 shows."""
+    from tracked_env.rendering import FRICTION_LUT
+
+    env = gym.make(TRACKS_ID, render_mode="rgb_array", course="open", friction=0.5)
+    env.reset(seed=0)
+    corner = env.render()[-60:, :200].reshape(-1, 3)
+    for colour in (FRICTION_LUT[0], FRICTION_LUT[-1]):
+        assert np.all(corner == colour, axis=-1).sum() >= 8  # the bar is 8 px high
+    elsewhere = env.render()[100:500].reshape(-1, 3)
+    assert not np.all(elsewhere == FRICTION_LUT[0], axis=-1).any()
+    env.close()
+
+
+def test_readout_font_draws_visible_spaces():
+    """The text read "R0.76": the default TrueType font draws a space 2 px wide. The
+    renderer's font is monospaced: a space as wide as a digit."""
+    from tracked_env.rendering import Renderer
+
+    font = Renderer().font
+    assert font.getlength(" ") == font.getlength("0") >= 5
