@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..config import KWARGS, OPTIONS, RewardConfig, make_config
+from ..config import ACTION_MODES, KWARGS, OPTIONS, SETTINGS, RewardConfig, make_config
 from ..events import LOC_KINDS
 from ..task import observation_rows
 
@@ -17,6 +17,9 @@ def observation_markdown(action_mode: str = "tracks", **kwargs) -> str:
 
 
 _RW = RewardConfig()
+_MODE_ONLY = ", ".join(
+    f"`{s.name}` ({' / '.join(s.modes)} only)" for s in SETTINGS if s.modes != ACTION_MODES
+)
 
 ENV_DOC = f"""
 ## Description
@@ -89,7 +92,8 @@ diverged; the state is kept at its last good value, never NaN.
 Constructor kwargs (`gymnasium.make(id, **kwargs)`): {", ".join(f"`{k}`" for k in KWARGS)},
 `render_mode` (`"rgb_array"`; `"human"` through `gymnasium.make`). Angles are in
 radians. `reset(seed=..., options=...)` options: {", ".join(f"`{k}`" for k in OPTIONS)}.
-Unknown names and impossible values raise `ValueError` naming them.
+Unknown names and impossible values raise `ValueError` naming them (with the closest
+valid name), as do settings the env's action mode does not use: {_MODE_ONLY}.
 
 ## Vectorized environment
 
