@@ -16,8 +16,9 @@ with a hint). Every bad value raises ``ValueError`` naming it.
 
 from __future__ import annotations
 
+import difflib
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
@@ -229,13 +230,25 @@ class ThirdGearRatio:
 
 @dataclass(frozen=True)
 class Vehicle:
+    """A :class:`VehicleParams`, or a mapping of the groups' fields that differ from
+    the CVR(T)'s defaults (``{"hull": {"cg_height": 1.3}}``, as YAML or ``--env-kwargs
+    vehicle.hull.cg_height=1.3`` give it); unknown names raise, listing the valid."""
+
     def __call__(self, name: str, value: Any) -> VehicleParams:
+        if isinstance(value, Mapping):
+            value = _rebuild(VehicleParams(), value, name)
         if not isinstance(value, VehicleParams):
-            raise ValueError(f"{name} must be a VehicleParams, got {type(value).__name__}")
+            raise ValueError(
+                f"{name} must be a VehicleParams or a mapping of its fields "
+                f"(e.g. {{'hull': {{'cg_height': 1.3}}}}), got {type(value).__name__}"
+            )
         return validate(value)
 
     def describe(self) -> str:
-        return "`tracked_env.physics.VehicleParams`"
+        return (
+            "`tracked_env.physics.VehicleParams`, or a mapping of the fields to change, "
+            "`{'hull': {'cg_height': 1.3}}` (CLI: `vehicle.hull.cg_height=1.3`)"
+        )
 
 
 @dataclass(frozen=True)
@@ -273,13 +286,15 @@ class FrictionSpec:
 @dataclass(frozen=True)
 class Setting:
     """One constructor kwarg: ``section.attr`` of :class:`EnvConfig` (section ``None``:
-    a top-level field; ``attr`` ``None``: the whole section, as ``friction``)."""
+    a top-level field; ``attr`` ``None``: the whole section, as ``friction``).
+    ``modes``: the action modes that use it; an env of another mode refuses it."""
 
     name: str
     section: str | None
     attr: str | None
     parser: Callable
     doc: str
+    modes: tuple[str, ...] = ACTION_MODES
 
     def check(self, value: Any) -> Any:
         """The canonical form of ``value`` as this setting's field holds it."""
@@ -486,7 +501,8 @@ SETTINGS: tuple[Setting, ...] = (
         None,
         "max_track_speed",
         Number(0.1, 50.0, "m/s"),
-        "belt speed at action +-1 (`CVRT-Corner-v0`)",
+        "belt speed at action +-1",
+        modes=("tracks",),
     ),
     Setting(
         "control_dt",
@@ -514,7 +530,8 @@ SETTINGS: tuple[Setting, ...] = (
         None,
         "throttle_levels",
         Integer(2, 101),
-        "throttle indices 0..K-1 (`CVRT-CornerGear-v0`)",
+        "throttle indices 0..K-1",
+        modes=("gear",),
     ),
     Setting(
         "observe_friction",
@@ -531,7 +548,12 @@ SETTINGS: tuple[Setting, ...] = (
         "curvature preview distances ahead",
     ),
     Setting(
-        "third_gear_ratio", None, "third_gear_ratio", ThirdGearRatio(), "third gear's steer ratio"
+        "third_gear_ratio",
+        None,
+        "third_gear_ratio",
+        ThirdGearRatio(),
+        "third gear's steer ratio",
+        modes=("gear",),
     ),
     Setting("vehicle_params", None, "vehicle", Vehicle(), "the vehicle's physical parameters"),
     Setting(
@@ -546,6 +568,28 @@ SETTINGS: tuple[Setting, ...] = (
 SETTINGS_BY_NAME = {s.name: s for s in SETTINGS}
 #: Every constructor kwarg besides ``config`` and ``render_mode``.
 KWARGS = tuple(SETTINGS_BY_NAME)
+
+
+def unknown_names(what: str, names: Iterable[str], valid: Iterable[str], where: str = "") -> str:
+    """The message for unknown ``names`` of ``what`` (``"env kwarg"``, ...) ``where``:
+    each with the closest valid name ("did you mean"), then the valid ones."""
+    valid = [str(v) for v in valid]
+    parts = []
+    for name in names:
+        close = difflib.get_close_matches(str(name), valid, n=1)
+        parts.append(f"{name!r}" + (f" (did you mean {close[0]!r}?)" if close else ""))
+    many = "s" if len(parts) > 1 else ""
+    at = f" in {where}" if where else ""
+    return f"unknown {what}{many} {', '.join(parts)}{at}; valid: {', '.join(valid)}"
+
+
+def check_modes(names: Iterable[str], action_mode: str) -> None:
+    """Refuse the settings ``names`` that an env of ``action_mode`` does not use (the
+    rows' ``modes``), naming each with the modes that use it."""
+    unused = [SETTINGS_BY_NAME[k] for k in names if action_mode not in SETTINGS_BY_NAME[k].modes]
+    if unused:
+        said = "; ".join(f"{s.name} is used by {' / '.join(s.modes)} actions only" for s in unused)
+        raise ValueError(f"{said}, not by this env's {action_mode!r} actions: drop it")
 
 
 def _check_fields(obj: Any, section: str | None) -> None:
@@ -766,6 +810,50 @@ def check_course(cfg: EnvConfig) -> None:
 # ---------------------------------------------------------------- constructor kwargs
 
 
+def expand_dotted(kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """``kwargs`` with dotted keys folded into the settings they name: each key's
+    head is a kwarg or a config path (``vehicle`` for ``vehicle_params``,
+    ``course.road_width``, ``reward.finish``), the rest a path into a mapping value.
+
+    ``{"vehicle.hull.cg_height": 1.3}`` -> ``{"vehicle_params": {"hull": {"cg_height":
+    1.3}}}``; dotted keys into one setting merge (also into a value given whole, a
+    ``VehicleParams`` becoming its mapping). Every CLI's ``--env-kwargs`` and
+    :func:`make_config` (so ``gymnasium.make``) pass their kwargs through here.
+    """
+    heads = dict(SETTINGS_BY_NAME)
+    for st in SETTINGS:
+        heads.setdefault(".".join(x for x in (st.section, st.attr) if x), st)
+    out = {k: v for k, v in kwargs.items() if "." not in k}
+    for key, value in kwargs.items():
+        if "." not in key:
+            continue
+        parts = key.split(".")
+        n = next((n for n in (2, 1) if ".".join(parts[:n]) in heads), 0)
+        if not n:
+            raise ValueError(unknown_names("setting", [parts[0]], heads, repr(key)))
+        name, rest = heads[".".join(parts[:n])].name, parts[n:]
+        if not rest:
+            if name in out:
+                raise ValueError(f"{name} is given twice (as {key!r} too)")
+            out[name] = value
+            continue
+        tree = out.get(name, {})
+        if not isinstance(tree, Mapping):
+            if not (hasattr(tree, "_asdict") or hasattr(tree, "__dataclass_fields__")):
+                raise ValueError(f"{key!r} goes into {name}, which is given as {tree!r}")
+            tree = _plain(tree)  # a VehicleParams given whole: its fields, to merge into
+        tree = out[name] = _merged(tree, rest, value)
+    return out
+
+
+def _merged(tree: Mapping, path: list[str], value: Any) -> dict:
+    """A copy of nested ``tree`` with ``path`` set to ``value``."""
+    out = dict(tree)
+    head, *rest = path
+    out[head] = _merged(out.get(head, {}), rest, value) if rest else value
+    return out
+
+
 def make_config(
     env_mode: str = "tracks", config: EnvConfig | Mapping | None = None, **kwargs: Any
 ) -> EnvConfig:
@@ -774,8 +862,10 @@ def make_config(
 
     ``config``: a whole configuration (an :class:`EnvConfig`, or a mapping as
     :func:`config_from_dict` takes, e.g. a loaded YAML file); ``kwargs`` (the table's
-    names, :data:`KWARGS`) are applied on top of it.
+    names, :data:`KWARGS`, or dotted keys as :func:`expand_dotted` takes them) are
+    applied on top of it.
     """
+    kwargs = expand_dotted(kwargs)
     action_mode = env_mode
     if "action_mode" in kwargs:  # the kwarg chooses the controls on any env id
         action_mode = Choice(ACTION_MODES)("action_mode", kwargs.pop("action_mode"))
@@ -783,7 +873,7 @@ def make_config(
         raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
     unknown = sorted(set(kwargs) - set(SETTINGS_BY_NAME))
     if unknown:
-        raise ValueError(f"unknown env kwarg(s) {unknown}; valid: ['config', *{list(KWARGS)}]")
+        raise ValueError(unknown_names("env kwarg", unknown, ("config", *KWARGS)))
     if config is None:
         cfg = EnvConfig()
     elif isinstance(config, EnvConfig):
@@ -809,7 +899,9 @@ def make_config(
             updates.setdefault(s.section, {})[s.attr] = s.check(value)
     top = updates.pop(None, {})
     sections = {name: replace(getattr(cfg, name), **attrs) for name, attrs in updates.items()}
-    return replace(cfg, action_mode=action_mode, **sections, **top)
+    cfg = replace(cfg, action_mode=action_mode, **sections, **top)
+    check_modes(kwargs, cfg.action_mode)  # against the mode the env resolved to
+    return cfg
 
 
 def settings_markdown() -> str:
@@ -826,7 +918,8 @@ def settings_markdown() -> str:
         else:
             shown = f"`{_show(value)}`"
         where = s.section if s.attr is None else ".".join(x for x in (s.section, s.attr) if x)
-        rows.append(f"| `{s.name}` | `{where}` | {s.parser.describe()} | {shown} | {s.doc} |")
+        only = "" if s.modes == ACTION_MODES else f" (`{'` / `'.join(s.modes)}` actions only)"
+        rows.append(f"| `{s.name}` | `{where}` | {s.parser.describe()} | {shown} | {s.doc}{only} |")
     return "\n".join(rows)
 
 
@@ -912,7 +1005,7 @@ def parse_options(options: dict | None, cfg: EnvConfig) -> EpisodeOptions:
         raise ValueError(f"options must be a dict, got {type(options).__name__}")
     unknown = sorted(set(options) - set(OPTION_TABLE))
     if unknown:
-        raise ValueError(f"unknown reset option(s) {unknown}; valid: {list(OPTIONS)}")
+        raise ValueError(unknown_names("reset option", unknown, OPTIONS))
     return EpisodeOptions(**{k: OPTION_TABLE[k][0](k, v, cfg) for k, v in options.items()})
 
 
@@ -947,13 +1040,15 @@ def _rebuild(default: Any, data: Any, where: str) -> Any:
         names = default._fields if hasattr(default, "_asdict") else [f.name for f in fields(kind)]
         unknown = sorted(set(data) - set(names))
         if unknown:
-            raise ValueError(f"unknown field(s) {unknown} in {where}; valid: {list(names)}")
+            raise ValueError(unknown_names("field", unknown, names, where))
         parts = {k: _rebuild(getattr(default, k), data[k], f"{where}.{k}") for k in data}
         return (
             default._replace(**parts) if hasattr(default, "_asdict") else replace(default, **parts)
         )
     if isinstance(default, tuple) and isinstance(data, list):
         return tuple(data)
+    if isinstance(default, float) and _is_number(data):
+        return float(data)  # YAML's 1 for 1.0: the physics' parameter types stay float
     return data
 
 

@@ -212,6 +212,42 @@ def test_vector_env_time_limit_truncates(env_id):
     native.close()
 
 
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_disabled_autoreset_refuses_to_step_an_ended_episode(env_id):
+    """Item 12: with ``AutoresetMode.DISABLED`` a step while an env's episode has ended
+    raises ``ResetNeeded`` naming exactly the ended envs, and changes nothing (no
+    simulation, no reward); once they are reset (partially), stepping goes on."""
+    from gymnasium.error import ResetNeeded
+
+    native = make_native(
+        env_id, 3, max_episode_steps=4, friction=0.8, autoreset_mode=AutoresetMode.DISABLED
+    )
+    env = native.unwrapped
+    zero = np.zeros((3, 2), np.float32) if env_id == TRACKS_ID else np.array([[0, 1, 0]] * 3)
+    native.reset(seed=0)
+    native.step(zero)
+    native.step(zero)
+    native.reset(options={"reset_mask": np.array([False, True, False])})  # env 1 restarts
+    for _ in range(2):
+        _, _, term, trunc, _ = native.step(zero)
+    assert trunc.tolist() == [True, False, True] and not term.any()
+    before = env.task.batch.states.copy(), env.task.batch.steps.copy()
+    with pytest.raises(ResetNeeded, match=r"envs \[0, 2\] have ended"):
+        native.step(zero)
+    assert np.array_equal(env.task.batch.states, before[0])
+    assert np.array_equal(env.task.batch.steps, before[1])
+    env.reset_each([5, None, None], [None] * 3, mask=np.array([True, False, False]))
+    with pytest.raises(ResetNeeded, match=r"envs \[2\] have ended"):
+        native.step(zero)
+    native.reset(options={"reset_mask": np.array([False, False, True])})
+    _, _, _, trunc, info = native.step(zero)
+    assert not trunc.any()  # the refused steps did not count
+    assert info["sim_time"].tolist() == [0.1, 0.3, 0.1]
+    _, _, _, trunc, _ = native.step(zero)
+    assert trunc.tolist() == [False, True, False]  # env 1's fourth step since its reset
+    native.close()
+
+
 def test_vector_env_default_time_limit_is_the_registered_one():
     native = make_native(TRACKS_ID, 2, friction=0.8, course="open")
     native.reset(seed=0, options={"initial_speed": 0.0})
@@ -315,14 +351,14 @@ def test_sb3_adapter_with_monitor_reports_episodes():
 
 @pytest.fixture
 def sb3_vec():
-    vec = make_vec_env(GEAR_ID, n_envs=3, seed=0, monitor=False, max_track_speed=12.0)
+    vec = make_vec_env(GEAR_ID, n_envs=3, seed=0, monitor=False, road_width=9.0)
     vec.reset()
     yield vec
     vec.close()
 
 
 def test_sb3_get_attr(sb3_vec):
-    single = gym.make(GEAR_ID, max_track_speed=12.0)
+    single = gym.make(GEAR_ID, road_width=9.0)
     assert sb3_vec.get_attr("render_mode") == [None] * 3
     cfgs = sb3_vec.get_attr("cfg")
     assert len(cfgs) == 3 and all(c == single.unwrapped.cfg for c in cfgs)
@@ -332,7 +368,7 @@ def test_sb3_get_attr(sb3_vec):
 
 def test_sb3_get_attr_spaces_are_per_env(sb3_vec):
     """SB3's ``get_attr`` returns each sub-env's attribute: the single-env spaces."""
-    single = gym.make(GEAR_ID, max_track_speed=12.0)
+    single = gym.make(GEAR_ID, road_width=9.0)
     assert sb3_vec.get_attr("observation_space") == [single.observation_space] * 3
     assert sb3_vec.get_attr("action_space", indices=[1]) == [single.action_space]
 
@@ -367,7 +403,7 @@ def test_sb3_seed_applies_at_next_reset(sb3_vec):
     assert sb3_vec.seed(100) == [100, 101, 102]
     obs = sb3_vec.reset()
     for i in range(3):
-        o, _ = gym.make(GEAR_ID, max_track_speed=12.0).reset(seed=100 + i)
+        o, _ = gym.make(GEAR_ID, road_width=9.0).reset(seed=100 + i)
         np.testing.assert_array_equal(obs[i], o)
     # seeds are used once: a plain reset continues each env's generator
     again = sb3_vec.reset()
