@@ -242,3 +242,31 @@ def test_a_sweep_is_refused_once_its_ppo_model_changed(tmp_path, capsys):
     capsys.readouterr()
     assert main(argv) == 2
     assert "another sweep" in capsys.readouterr().err
+
+
+def test_atomic_writes_keep_the_umask_mode(tmp_path):
+    """Written files get 0666 less the umask, as open() gives, not mkstemp's 0600."""
+    old = os.umask(0o022)
+    try:
+        atomic_write(tmp_path / "a" / "results.csv", "x\n")
+        os.umask(0o027)
+        atomic_write(tmp_path / "b.json", "y\n")
+    finally:
+        os.umask(old)
+    assert (tmp_path / "a" / "results.csv").stat().st_mode & 0o777 == 0o644
+    assert (tmp_path / "b.json").stat().st_mode & 0o777 == 0o640
+
+
+def test_every_file_of_a_sweep_is_readable_under_umask_022(tmp_path):
+    old = os.umask(0o022)
+    try:
+        out = tmp_path / "loc"
+        argv = ["--driver", "path", "--grid", "friction=0.8", "radius=30", "speed=6"]
+        argv += ["--episodes", "2", "--paths", "0", "--no-progress", *TIME_LIMIT]
+        assert main([*argv, "--out", str(out)]) == 0
+    finally:
+        os.umask(old)
+    files = [p for p in out.rglob("*") if p.is_file()]
+    names = {p.name for p in files}
+    assert {"results.csv", "results.json", "summary.md", "sweep.json", "000000.json"} <= names
+    assert {p.name: p.stat().st_mode & 0o777 for p in files} == {p.name: 0o644 for p in files}
