@@ -115,7 +115,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     what = p.add_mutually_exclusive_group(required=True)
     what.add_argument(
-        "--grid", nargs="+", metavar="AXIS=V1,V2", help="axes: friction, radius, speed, patch"
+        "--grid",
+        nargs="+",
+        metavar="AXIS=V1,V2",
+        help="axes: friction, radius, speed, patch, layout",
     )
     what.add_argument("--set", choices=sorted(SETS), help="a named, versioned evaluation set")
     p.add_argument("--episodes", type=int, default=50, help="episodes per driver and condition")

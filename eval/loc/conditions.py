@@ -13,7 +13,9 @@ Axes:
   corner), ``split`` (one half of the road slippery), ``step`` (a friction step near
   the corner entry); the low friction is the env's ``low_friction`` draw (0.1-0.3 by
   default), capped at the road's ``friction`` so a patch is never grippier than the
-  road.
+  road;
+- ``layout``: the double lane change's cone layout, ``iso3888-1`` or ``iso3888-2``
+  (the reset option ``layout`` of ``CVRT-LaneChange-v0``; other envs refuse it).
 
 An axis left out takes the env's own per-episode draw.
 """
@@ -29,8 +31,15 @@ import numpy as np
 
 from tracked_env.config import EnvConfig, parse_options
 
-AXES = ("friction", "radius", "speed", "patch")
+AXES = ("friction", "radius", "speed", "patch", "layout")
+#: the axes every condition's key names, set or not (the first four, as they were before
+#: ``layout``); a later axis joins the key only when set, so adding an axis changes no
+#: existing condition's key, hence no episode's seed
+KEY_AXES = ("friction", "radius", "speed", "patch")
 PATCHES = {"none": "uniform", "corner": "patch", "split": "split", "step": "step"}
+LAYOUTS = ("iso3888-1", "iso3888-2")
+#: the axes whose values are names, and the names each takes
+CHOICES = {"patch": tuple(PATCHES), "layout": LAYOUTS}
 
 #: Named evaluation sets. A set's content never changes under its version: results
 #: computed on ``standard`` v1 compare across releases; a change makes a new version.
@@ -81,11 +90,16 @@ class Condition:
     radius: float | None = None
     speed: float | None = None
     patch: str | None = None
+    layout: str | None = None
 
     @property
     def key(self) -> str:
         """Canonical text of the condition's values (what its seeds derive from)."""
-        return ",".join(f"{a}={_fmt(getattr(self, a))}" for a in AXES)
+        return ",".join(
+            f"{a}={_fmt(getattr(self, a))}"
+            for a in AXES
+            if a in KEY_AXES or getattr(self, a) is not None
+        )
 
     def values(self) -> dict:
         return {a: getattr(self, a) for a in AXES}
@@ -97,6 +111,8 @@ class Condition:
             opts["corner_radius"] = self.radius
         if self.speed is not None:
             opts["target_speed"] = self.speed
+        if self.layout is not None:
+            opts["layout"] = self.layout
         if self.friction is not None or self.patch is not None:
             f = cfg.friction
             if self.patch is not None:
@@ -131,10 +147,12 @@ def parse_grid(items: list[str]) -> dict[str, tuple]:
         if axis in grid:
             raise ValueError(f"grid axis {axis!r} given twice")
         values = [v.strip() for v in text.split(",")]
-        if axis == "patch":
-            bad = [v for v in values if v not in PATCHES]
+        if axis in CHOICES:
+            bad = [v for v in values if v not in CHOICES[axis]]
             if bad:
-                raise ValueError(f"unknown patch value(s) {bad}; choose from {list(PATCHES)}")
+                raise ValueError(
+                    f"unknown {axis} value(s) {bad}; choose from {list(CHOICES[axis])}"
+                )
             grid[axis] = tuple(dict.fromkeys(values))
             continue
         lo, hi = BOUNDS[axis]
@@ -185,7 +203,9 @@ def check_conditions(conditions: list[Condition], cfg: EnvConfig) -> None:
 
 __all__ = [
     "AXES",
+    "CHOICES",
     "Condition",
+    "LAYOUTS",
     "SETS",
     "check_conditions",
     "conditions_of",

@@ -20,6 +20,8 @@ from eval.loc.cli import main
         (["--grid", "radius=15,wide"], "wide"),
         (["--grid", "speed=40"], "40"),
         (["--grid", "patch=oil"], "oil"),
+        (["--grid", "layout=iso3888-9"], "iso3888-9"),
+        (["--grid", "layout=iso3888-1"], "layout"),  # no lane change: the env refuses it
         (["--driver", "gear", "--env", "CVRT-Corner-v0"], "CVRT-CornerGear-v0"),  # wrong env
         (["--driver", "path", "--env", "CVRT-CornerGear-v0"], "CVRT-Corner-v0"),
         (["--env", "CVRT-Nope-v0"], "Nope"),

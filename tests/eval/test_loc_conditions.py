@@ -37,6 +37,7 @@ def test_grid_parses_every_axis():
         (["radius=-1"], "out of range"),
         (["speed=40"], "out of range"),
         (["patch=oil"], "oil"),
+        (["layout=iso3888-3"], "iso3888-3"),
         (["friction"], "AXIS="),
         (["friction=0.3", "friction=0.5"], "twice"),
     ],
@@ -84,3 +85,24 @@ def test_episode_seeds_depend_on_the_condition_values_and_index_only():
     assert seeds == [episode_seed(7, same, k) for k in range(200)]
     assert seeds != [episode_seed(7, other, k) for k in range(200)]
     assert seeds != [episode_seed(8, a, k) for k in range(200)]
+
+
+def test_layout_axis_parses_and_becomes_the_reset_option():
+    g = parse_grid(["layout=iso3888-1,iso3888-2", "speed=10"])
+    assert g == {"layout": ("iso3888-1", "iso3888-2"), "speed": (10.0,)}
+    cs = conditions_of(g)
+    assert [c.options(make_config("tracks")) for c in cs] == [
+        {"target_speed": 10.0, "layout": "iso3888-1"},
+        {"target_speed": 10.0, "layout": "iso3888-2"},
+    ]
+    assert cs[0].key == "friction=default,radius=default,speed=10,patch=default,layout=iso3888-1"
+    assert episode_seed(0, cs[0], 0) != episode_seed(0, cs[1], 0)
+
+
+def test_keys_and_seeds_of_conditions_without_a_layout_are_unchanged():
+    """Pinned before the ``layout`` axis was added: a condition that does not set it
+    keeps its key and every episode's seed, so older sweeps' blocks stay valid."""
+    c = Condition(friction=0.17, radius=15.0, speed=8.0, patch="split")
+    assert c.key == "friction=0.17,radius=15,speed=8,patch=split"
+    assert episode_seed(0, Condition(friction=0.3), 0) == 1458268271
+    assert episode_seed(7, c, 49) == 3312091497
