@@ -39,14 +39,14 @@ def add_ray_arguments(p: argparse.ArgumentParser) -> None:
 def _sweep(driver, conditions, episodes, backend, root: Path, slots=256):
     import gymnasium as gym
 
-    from eval.loc.cli import driver_env
+    from eval.loc.study import driver_env
     from eval.loc.sweep import blocks_of, run_sweep
 
-    env_id = driver_env(driver, None)
-    cfg = gym.make(env_id).unwrapped.cfg
+    env_id, env_kwargs = driver_env(driver, None, {})
+    cfg = gym.make(env_id, **env_kwargs).unwrapped.cfg
     blocks = blocks_of([driver], conditions, episodes)
     _, stats = run_sweep(
-        env_id, {}, lambda c: c.options(cfg), blocks, 0, root, slots, progress=False,
+        env_id, env_kwargs, lambda c: c.options(cfg), blocks, 0, root, slots, progress=False,
         backend=backend,
     )  # fmt: skip
     return stats

@@ -12,91 +12,35 @@ plots to ``--out``; run again with the same command to resume an interrupted swe
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
-import platform
 import sys
 from dataclasses import dataclass
-from importlib import metadata
 from pathlib import Path
 
 import gymnasium as gym
-import yaml
 
-import tracked_env  # noqa: F401  (registers the ids)
-from agents import load_driver, parse_spec
-from agents.ppo import model_files, run_config
 from tracked_env.cluster import RayUnavailable
-from tracked_env.config import EnvConfig
 
 from . import plots
 from .conditions import SETS, Condition, check_conditions, conditions_of, named_set, parse_grid
 from .distributed import TASK_EPISODES, RayBackend
 from .paths import loss_episodes
 from .results import atomic_write, row, to_csv, to_json, to_markdown
-from .sweep import blocks_of, run_sweep
+from .study import (
+    DriverEnv,
+    check_out,
+    growth,
+    identity_changes,
+    parse_env_kwargs,
+    prepare_drivers,
+    run_driver,
+    run_header,
+    shrinkage,
+)
+from .sweep import blocks_of
 
-ENV_OF_KIND = {"path": "CVRT-Corner-v0", "gear": "CVRT-CornerGear-v0"}
-
-
-def parse_env_kwargs(items: list[str]) -> dict:
-    out = {}
-    for item in items:
-        key, eq, text = item.partition("=")
-        if not eq or not key:
-            raise ValueError(f"--env-kwargs item {item!r} must be key=value")
-        out[key] = yaml.safe_load(text)
-    return out
-
-
-def driver_env(spec: str, env: str | None) -> str:
-    """The env id a driver runs on (a gear driver implies the gear env)."""
-    s = parse_spec(spec)
-    if s.kind in ENV_OF_KIND:
-        want = ENV_OF_KIND[s.kind]
-        if env is not None and env != want:
-            raise ValueError(f"driver {spec!r} drives {want}, not --env {env}")
-        return want
-    if s.kind == "ppo":
-        trained = run_config(s.path).get("env_id")
-        if trained and env is not None and env != trained:
-            raise ValueError(f"driver {spec!r} was trained on {trained}, not --env {env}")
-        if trained:
-            return trained
-    return env or "CVRT-Corner-v0"
-
-
-def model_digest(spec: str) -> dict:
-    """A PPO driver's model and statistics, by content: a sweep resumed after the model
-    in ``ppo:DIR`` changed is refused instead of mixing two models' blocks."""
-    s = parse_spec(spec)
-    if s.kind != "ppo":
-        return {}
-    files = [f for f in model_files(s.path) if f is not None]
-    h = hashlib.sha256()
-    for f in files:
-        h.update(f.read_bytes())
-    return {"model_sha256": h.hexdigest()}
-
-
-def versions() -> dict:
-    out = {"python": platform.python_version()}
-    for pkg in ("tracked-env", "numpy", "numba", "gymnasium", "stable-baselines3", "torch"):
-        try:
-            out[pkg] = metadata.version(pkg)
-        except metadata.PackageNotFoundError:
-            out[pkg] = None
-    return out
-
-
-def threading_layer() -> str | None:
-    """The numba threading layer the parallel kernel ran on (None: it did not run)."""
-    import numba
-
-    try:
-        return numba.threading_layer()
-    except ValueError:
-        return None
+#: the file in ``--out`` that holds the sweep's definition
+SWEEP_FILE = "sweep.json"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -189,17 +133,30 @@ class Plan:
 
     what: str  # "set standard v1" or "grid friction=..."
     conditions: list[Condition]
-    drivers: list[str]  # the specs, in command-line order, without repeats
-    envs: dict[str, str]  # driver spec -> the env id it runs on
-    configs: dict[str, EnvConfig]  # driver spec -> its env's config
+    drivers: list[DriverEnv]  # in command-line order, without repeats
     env_kwargs: dict
     definition: dict  # what sweep.json holds: a resumed sweep must match it
+    grows: list[str]  # what this sweep adds to the one in --out (empty: none there)
+
+
+def _grid_of(definition: dict) -> dict[str, tuple]:
+    return {a: tuple(v) for a, v in definition["grid"].items()}
+
+
+def _condition_keys(definition: dict) -> list[str]:
+    return [c.key for c in conditions_of(_grid_of(definition))]
+
+
+def sweep_changes(before: dict, now: dict) -> tuple[list[str], list[str]]:
+    """(refused differences, growth) of the sweep ``now`` over the one saved ``before``."""
+    refused = identity_changes(before, now) + shrinkage(before, now, _condition_keys)
+    return refused, growth(before, now, _condition_keys)
 
 
 def check(args) -> Plan:
     """Everything checked before any work: the drivers (built once on their envs), the
     env kwargs, every condition's reset options, and ``--out`` (empty, or holding this
-    very sweep). Raises ``ValueError`` naming the problem."""
+    sweep or one it grows). Raises ``ValueError`` naming the problem."""
     if args.episodes < 1:
         raise ValueError(f"--episodes must be >= 1, got {args.episodes}")
     if args.slots < 1:
@@ -223,17 +180,11 @@ def check(args) -> Plan:
         grid, version = parse_grid(args.grid), None
         what = "grid " + " ".join(args.grid)
     conditions = conditions_of(grid)
-    drivers = list(dict.fromkeys(args.driver))
-    envs = {d: driver_env(d, args.env) for d in drivers}
-    configs = {}
-    for d, env_id in envs.items():
-        env = gym.make(env_id, **env_kwargs)  # checks the kwargs and the driver
-        configs[d] = env.unwrapped.cfg
-        load_driver(d, env.unwrapped)
-        check_conditions(conditions, configs[d])
-        env.close()
+    drivers = prepare_drivers(args.driver, args.env, env_kwargs)
+    for d in drivers:
+        check_conditions(conditions, d.cfg)
     definition = {
-        "drivers": [{"spec": d, "env_id": envs[d], **model_digest(d)} for d in drivers],
+        "drivers": [d.entry(env_kwargs) for d in drivers],
         "env_kwargs": env_kwargs,
         "seed": args.seed,
         "episodes": args.episodes,
@@ -241,81 +192,32 @@ def check(args) -> Plan:
         "set_version": version,
         "grid": {a: list(v) for a, v in grid.items()},
     }
-    sweep_file = args.out / "sweep.json"
-    if sweep_file.is_file():
-        before = json.loads(sweep_file.read_text())
-        if before != json.loads(json.dumps(definition)):
-            raise ValueError(
-                f"{args.out} holds another sweep ({sweep_file}); use a new --out or delete it"
-            )
-    elif args.out.exists() and (not args.out.is_dir() or any(args.out.iterdir())):
-        raise ValueError(f"--out {args.out} exists and holds no sweep.json; use a new --out")
-    return Plan(what, conditions, drivers, envs, configs, env_kwargs, definition)
+    grows = check_out(args.out, SWEEP_FILE, definition, sweep_changes)
+    return Plan(what, conditions, drivers, env_kwargs, definition, grows)
 
 
 def run(args, plan: Plan) -> int:
-    """Run (or resume) the sweep ``check`` planned and write its files."""
+    """Run (or resume, or grow) the sweep ``check`` planned and write its files."""
     what, conditions, drivers = plan.what, plan.conditions, plan.drivers
-    envs, configs, env_kwargs = plan.envs, plan.configs, plan.env_kwargs
-    definition = plan.definition
     out: Path = args.out
-    sweep_file = out / "sweep.json"
-    if not sweep_file.is_file():
-        atomic_write(sweep_file, json.dumps(definition, indent=2) + "\n")
+    if plan.grows:
+        print(f"growing the sweep in {out} by {', '.join(plan.grows)}; finished blocks are kept")
+    atomic_write(out / SWEEP_FILE, json.dumps(plan.definition, indent=2) + "\n")
 
     # ---- run (resuming what is done)
-    rows, stats = [], {"episodes_run": 0, "wall_s": 0.0}
-    results = {}
-    backend = None
-    if args.backend == "ray":
-        backend = RayBackend(args.address, args.task_episodes)
+    rows, stats, results = [], {"episodes_run": 0, "wall_s": 0.0}, {}
+    backend = RayBackend(args.address, args.task_episodes) if args.backend == "ray" else None
     for d in drivers:
-        blocks = blocks_of([d], conditions, args.episodes)
-        cfg = configs[d]
-        got, st = run_sweep(
-            envs[d],
-            env_kwargs,
-            lambda c, cfg=cfg: c.options(cfg),
-            blocks,
-            args.seed,
-            out,
-            args.slots,
-            progress=not args.no_progress,
-            backend=backend,
-        )
-        stats["episodes_run"] += st["episodes_run"]
-        stats["wall_s"] += st["wall_s"]
-        if "tasks" in st:  # the Ray backend's: tasks, cluster CPUs, numba threads per worker
-            stats["tasks"] = stats.get("tasks", 0) + st["tasks"]
-            stats["workers"] = st["workers"]
-            threads = set(stats.get("worker_numba_threads", [])) | set(st["worker_numba_threads"])
-            stats["worker_numba_threads"] = sorted(threads)
-            compiles = max(stats.get("worker_kernel_compiles", 0), st["worker_kernel_compiles"])
-            stats["worker_kernel_compiles"] = compiles
-        on = f" as {st['tasks']} Ray tasks on {st['workers']} CPUs" if "tasks" in st else ""
-        print(
-            f"{d} on {envs[d]}: {st['episodes_run']} episodes run{on} in {st['wall_s']:.1f} s "
-            f"({st['episodes_per_s']:.0f} episodes/s); {st['blocks_loaded']} of {len(blocks)} "
-            "blocks were done before"
-        )
+        blocks = blocks_of([d.spec], conditions, args.episodes)
+        progress = not args.no_progress
+        got = run_driver(d, blocks, args.seed, out, args.slots, progress, backend, stats)
         for c in conditions:
             outcomes = [o for b in blocks if b.condition == c for o in got[b]]
-            results[(d, c.key)] = outcomes
-            rows.append({**row(d, c, outcomes), "env_id": envs[d]})
+            results[(d.spec, c.key)] = outcomes
+            rows.append({**row(d.spec, c, outcomes), "env_id": d.env_id})
 
-    header = {
-        **definition,
-        "conditions": len(conditions),
-        "what": what,
-        "env_id": ", ".join(dict.fromkeys(envs.values())),
-        "versions": versions(),
-        "run": {
-            **stats,
-            "episodes_per_s": stats["episodes_run"] / stats["wall_s"] if stats["wall_s"] else None,
-            "numba_threading_layer": threading_layer(),
-            "backend": args.backend,
-        },
-    }
+    about = {**plan.definition, "conditions": len(conditions), "what": what}
+    header = run_header(about, drivers, stats, args.backend)
     atomic_write(
         out / "results.csv", to_csv([{k: v for k, v in r.items() if k != "env_id"} for r in rows])
     )
@@ -327,7 +229,7 @@ def run(args, plan: Plan) -> int:
         made.append("loc_vs_friction.png")
     if plots.heat_maps(rows, out / "loc_heatmap.png"):
         made.append("loc_heatmap.png")
-    eps = loss_episodes(results, conditions, envs, env_kwargs, configs, args.seed, args.paths)
+    eps = loss_episodes(results, conditions, drivers, args.seed, args.paths)
     if plots.loss_paths(eps, out / "loss_paths.png"):
         made.append("loss_paths.png")
     print(summary.split("\n\nPer condition")[0])

@@ -55,7 +55,7 @@ def tasks_of(todo: list[Block], task_episodes: int) -> list[list[Block]]:
             tasks.append([])
             size = 0
         tasks[-1].append(b)
-        size += b.count
+        size += b.todo
     return tasks
 
 
@@ -121,8 +121,8 @@ class RayBackend:
                 outcomes, meta = ray.get(ready[0])
                 k = 0
                 for b in blocks:
-                    block_done(b, outcomes[k : k + b.count])
-                    k += b.count
+                    block_done(b, outcomes[k : k + b.todo])
+                    k += b.todo
                 tick(k)
                 self.task_stats.append({**meta, "episodes": k})
         except BaseException:

@@ -14,8 +14,10 @@ from tracked_env import course as C
 from .conditions import Condition, episode_seed
 
 
-def loss_episodes(results, conditions, envs, env_kwargs, configs, seed, limit) -> list[dict]:
-    """Up to ``limit`` loss-of-control episodes, spread over drivers and kinds."""
+def loss_episodes(results, conditions, drivers, seed, limit) -> list[dict]:
+    """Up to ``limit`` loss-of-control episodes, spread over drivers and kinds
+    (``drivers``: the :class:`~.study.DriverEnv` of each driver)."""
+    on = {d.spec: d for d in drivers}
     per_driver: dict[str, list[tuple[str, Condition, int, str]]] = {}
     for (driver, key), outcomes in results.items():
         cond = next(c for c in conditions if c.key == key)
@@ -27,8 +29,8 @@ def loss_episodes(results, conditions, envs, env_kwargs, configs, seed, limit) -
     picks = [p for rank in zip_longest(*per_driver.values()) for p in rank if p][:limit]
     episodes = []
     for driver, cond, k, kind in picks:
-        env = gym.make(envs[driver], **env_kwargs)
-        cfg = configs[driver]
+        env = gym.make(on[driver].env_id, **on[driver].env_kwargs)
+        cfg = on[driver].cfg
         obs, info = env.reset(seed=episode_seed(seed, cond, k), options=cond.options(cfg))
         drv = load_driver(driver, env.unwrapped)  # after the reset, as run_jobs builds it
         path = [(info["x"], info["y"])]

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from agents import EpisodeOutcome, wilson_interval
+from agents.evaluate import pace_stats
 from tracked_env.events import LOC_KINDS
 
 from .conditions import AXES, Condition
@@ -29,6 +30,7 @@ COLUMNS = (
     "wilson_low",
     "wilson_high",
     *LOC_KINDS,
+    "cone_strike",
     "successes",
     "success_rate",
     "success_low",
@@ -37,6 +39,9 @@ COLUMNS = (
     "mean_speed",
     "peak_side_slip_deg",
     "peak_roll_deg",
+    "pace_kept",
+    "overspeed",
+    "limit_speed",
 )
 
 
@@ -48,6 +53,7 @@ def row(driver: str, condition: Condition, outcomes: list[EpisodeOutcome]) -> di
     succ = sum(o.success for o in outcomes)
     lo, hi = wilson_interval(loc, n)
     slo, shi = wilson_interval(succ, n)
+    pace = pace_stats(outcomes)
     out = {"driver": driver}
     out.update({a: ("default" if v is None else v) for a, v in condition.values().items()})
     out.update(
@@ -57,6 +63,7 @@ def row(driver: str, condition: Condition, outcomes: list[EpisodeOutcome]) -> di
         wilson_low=lo,
         wilson_high=hi,
         **{k: kinds.count(k) for k in LOC_KINDS},
+        cone_strike=pace["cone_strikes"],
         successes=succ,
         success_rate=succ / n,
         success_low=slo,
@@ -65,6 +72,9 @@ def row(driver: str, condition: Condition, outcomes: list[EpisodeOutcome]) -> di
         mean_speed=float(np.mean([o.mean_speed for o in outcomes])),
         peak_side_slip_deg=math.degrees(max(o.peak_side_slip for o in outcomes)),
         peak_roll_deg=math.degrees(max(o.peak_roll for o in outcomes)),
+        pace_kept=pace["pace_kept"],
+        overspeed=pace["overspeed"],
+        limit_speed=pace["limit_speed"],
     )
     return out
 
@@ -105,8 +115,21 @@ def to_csv(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
+def _no_nan(v):
+    """``v`` with every NaN (no value: no finished episode, no curve) as None (null)."""
+    if isinstance(v, float) and math.isnan(v):
+        return None
+    if isinstance(v, dict):
+        return {k: _no_nan(x) for k, x in v.items()}
+    if isinstance(v, list | tuple):
+        return [_no_nan(x) for x in v]
+    return v
+
+
 def to_json(header: dict, rows: list[dict]) -> str:
-    return json.dumps({"header": header, "rows": rows}, indent=2) + "\n"
+    """The rows and the run header as strict JSON (a NaN is written null)."""
+    doc = _no_nan({"header": header, "rows": rows})
+    return json.dumps(doc, indent=2, allow_nan=False) + "\n"
 
 
 def _pct(rate: float, lo: float, hi: float) -> str:

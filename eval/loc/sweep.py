@@ -7,6 +7,12 @@ a killed process) run again with the same command loads the finished blocks and 
 only the rest. Episode ``k`` of a condition always has the seed
 :func:`~.conditions.episode_seed` gives it, so the results are the same however the
 work was split or interrupted.
+
+Blocks start at fixed multiples of ``BLOCK``, so a sweep grown to more episodes keeps
+every full block; a shorter last block (the old episode count was not a multiple of
+``BLOCK``) keeps its episodes and runs only the ones it lacks, and a file holding more
+episodes than a block needs gives its first ones (episode ``k`` is the same episode
+whatever the count).
 """
 
 from __future__ import annotations
@@ -14,7 +20,7 @@ from __future__ import annotations
 import hashlib
 import json
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from tqdm import tqdm
@@ -28,6 +34,11 @@ from .results import atomic_write
 #: episodes per block: the unit of resumption (and, on a cluster, of distribution)
 BLOCK = 50
 
+#: outcome fields a block must hold to be reused: a block saved before they were
+#: recorded (cone strike, pace, limit speed) is run again, which gives the same
+#: episodes (their seeds are unchanged) with the fields filled in
+RECORDED = ("cone_strike", "target_speed", "limit_speed")
+
 
 @dataclass(frozen=True)
 class Block:
@@ -35,6 +46,12 @@ class Block:
     condition: Condition
     first: int  # episode index of the block's first episode
     count: int
+    have: int = 0  # of these, the episodes already saved in the block's file: run the rest
+
+    @property
+    def todo(self) -> int:
+        """Episodes still to run."""
+        return self.count - self.have
 
     def path(self, root: Path) -> Path:
         d = hashlib.sha1(self.driver.encode()).hexdigest()[:10]
@@ -52,6 +69,9 @@ def blocks_of(drivers: list[str], conditions: list[Condition], episodes: int) ->
 
 
 def load_block(block: Block, root: Path) -> list[EpisodeOutcome] | None:
+    """The outcomes saved in ``block``'s file, at most ``block.count`` of them (fewer: a
+    shorter block of a smaller sweep); None without a file; ``[]`` for a file saved
+    before the :data:`RECORDED` fields were (to be run again)."""
     p = block.path(root)
     if not p.is_file():
         return None
@@ -60,10 +80,12 @@ def load_block(block: Block, root: Path) -> list[EpisodeOutcome] | None:
         data["driver"] != block.driver
         or data["condition"] != block.condition.key
         or data["first"] != block.first
-        or len(data["outcomes"]) != block.count
     ):
         raise RuntimeError(f"{p} belongs to another block: delete it or use a new --out")
-    return [EpisodeOutcome(**o) for o in data["outcomes"]]
+    saved = data["outcomes"][: block.count]
+    if any(field not in o for o in saved for field in RECORDED):
+        return []  # saved before these fields were recorded: run again (same seeds)
+    return [EpisodeOutcome(**o) for o in saved]
 
 
 def save_block(block: Block, root: Path, outcomes: list[EpisodeOutcome]) -> None:
@@ -77,8 +99,9 @@ def save_block(block: Block, root: Path, outcomes: list[EpisodeOutcome]) -> None
 
 
 def jobs_of(block: Block, seed: int, options) -> list[tuple[int, dict]]:
-    """The block's episodes as ``run_jobs`` jobs: (episode seed, reset options)."""
-    ks = range(block.first, block.first + block.count)
+    """The block's episodes still to run as ``run_jobs`` jobs: (episode seed, reset
+    options)."""
+    ks = range(block.first + block.have, block.first + block.count)
     return [(episode_seed(seed, block.condition, k), options) for k in ks]
 
 
@@ -94,25 +117,32 @@ def run_sweep(
     backend=None,
 ) -> tuple[dict[Block, list[EpisodeOutcome]], dict]:
     """Every block's outcomes (loaded if already done, else run), and run statistics
-    (episodes run now, wall time, episodes per second, blocks loaded).
+    (episodes run now, wall time, episodes per second; blocks loaded whole, blocks
+    extended from a shorter saved block, blocks saved by an older version and run again).
 
     ``backend`` runs the blocks still to do: None runs them here, in one native batch of
     ``slots`` episodes; a :class:`~.distributed.RayBackend` runs them as Ray tasks. Either
     way each finished block is saved as soon as its last episode is in."""
     done: dict[Block, list[EpisodeOutcome]] = {}
-    todo: list[Block] = []
+    todo: list[Block] = []  # the blocks' parts still to run (``have`` saved already)
+    saved: dict[Block, list[EpisodeOutcome]] = {}
+    stale = 0
     for b in blocks:
         got = load_block(b, root)
-        if got is None:
-            todo.append(b)
-        else:
+        stale += got == []
+        if got is not None and len(got) == b.count:
             done[b] = got
-    total = sum(b.count for b in todo)
+        else:
+            saved[b] = got or []
+            todo.append(replace(b, have=len(saved[b])))
+    total = sum(b.todo for b in todo)
     bar = tqdm(total=total, unit="ep", disable=not progress or total == 0, desc="episodes")
 
-    def block_done(b: Block, outcomes: list[EpisodeOutcome]) -> None:
-        save_block(b, root, outcomes)
-        done[b] = outcomes
+    def block_done(part: Block, outcomes: list[EpisodeOutcome]) -> None:
+        b = replace(part, have=0)
+        whole = saved.pop(b) + list(outcomes)
+        save_block(b, root, whole)
+        done[b] = whole
 
     t0 = time.perf_counter()
     extra: dict = {}
@@ -132,6 +162,8 @@ def run_sweep(
         "wall_s": wall,
         "episodes_per_s": total / wall if total else 0.0,
         "blocks_loaded": len(blocks) - len(todo),
+        "blocks_extended": sum(b.have > 0 for b in todo),
+        "blocks_rerun": stale,
         **extra,
     }
     return done, stats
@@ -144,9 +176,9 @@ def _run_here(env_id, env_kwargs, todo, seed, options_of, slots, block_done, tic
         jobs, where = [], []
         for b in mine:
             jobs += jobs_of(b, seed, options_of(b.condition))
-            where += [(b, k) for k in range(b.count)]
-        pending = {b: [None] * b.count for b in mine}
-        left = {b: b.count for b in mine}
+            where += [(b, k) for k in range(b.todo)]
+        pending = {b: [None] * b.todo for b in mine}
+        left = {b: b.todo for b in mine}
 
         def finished(j: int, outcome: EpisodeOutcome, where=where, pending=pending, left=left):
             b, k = where[j]

@@ -22,8 +22,8 @@ from eval.loc.cli import main
         (["--grid", "patch=oil"], "oil"),
         (["--grid", "layout=iso3888-9"], "iso3888-9"),
         (["--grid", "layout=iso3888-1"], "layout"),  # no lane change: the env refuses it
-        (["--driver", "gear", "--env", "CVRT-Corner-v0"], "CVRT-CornerGear-v0"),  # wrong env
-        (["--driver", "path", "--env", "CVRT-CornerGear-v0"], "CVRT-Corner-v0"),
+        (["--driver", "path", "--env", "CVRT-CornerGear-v0"], "'tracks'"),  # a gear env
+        (["--driver", "gear", "--env-kwargs", "action_mode=tracks"], "action_mode"),
         (["--env", "CVRT-Nope-v0"], "Nope"),
         (["--env-kwargs", "grip=1"], "grip"),  # unknown env kwarg
         (["--env-kwargs", "road_width=1"], "road_width"),  # out of range

@@ -1,7 +1,7 @@
 """The sweep's numbers are what a user gets by hand: each driver run episode by episode
 through ``gymnasium.make`` with the sweep's seeds and options, stepped until terminated
-or truncated, ends the same way (kind, success, time, progress, peaks) as in the
-sweep's batched, masked-reset run, bit for bit."""
+or truncated, ends the same way (kind, success, time, progress, peaks, cone strike,
+pace, limit speed) as in the sweep's batched, masked-reset run, bit for bit."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ import json
 import math
 
 import gymnasium as gym
+import numpy as np
 import pytest
 
 import tracked_env  # noqa: F401  (registers the ids)
@@ -35,11 +36,17 @@ def by_hand(spec: str, env_id: str, condition: Condition, k: int, seed: int) -> 
     )
     driver = load_driver(spec, env.unwrapped)  # after the reset
     first_loss, beta, roll = None, abs(info["side_slip"]), abs(info["roll"])
+    pace, episode = info["target_speed"], env.unwrapped.episode
+    course = episode["course"]  # the limit from the episode record, as the contract says
+    kappa = course.get("max_curvature", 1 / course["corner_radius"])
+    limit = float(np.sqrt(episode["friction"]["mu"] * 9.81 / kappa))
+    strike = False
     while True:
         action, _ = driver.predict(obs, deterministic=True)
         obs, _, terminated, truncated, info = env.step(action)
         beta, roll = max(beta, abs(info["side_slip"])), max(roll, abs(info["roll"]))
         first_loss = first_loss or info["loss_of_control"]
+        strike = strike or info.get("cone_strike", False)
         if terminated or truncated:
             break
     env.close()
@@ -51,6 +58,9 @@ def by_hand(spec: str, env_id: str, condition: Condition, k: int, seed: int) -> 
         "progress_m": info["progress"],
         "peak_side_slip": beta,
         "peak_roll": roll,
+        "cone_strike": strike,
+        "target_speed": pace,
+        "limit_speed": limit,
     }
 
 
@@ -75,6 +85,8 @@ def test_sweep_equals_episodes_run_one_by_one(tmp_path, spec, env_id):
             assert swept["seed"] == episode_seed(3, c, k)
             hand = by_hand(spec, env_id, c, k, seed=3)
             assert {key: swept[key] for key in hand} == hand, (c.key, k)
+            assert hand["target_speed"] == c.speed
+            assert math.isclose(hand["limit_speed"], math.sqrt(c.friction * 9.81 * c.radius))
             kinds.add(hand["loss_of_control"])
             if hand["time_s"] > 0:
                 assert math.isclose(swept["mean_speed"], hand["progress_m"] / hand["time_s"])

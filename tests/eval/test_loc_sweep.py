@@ -197,14 +197,86 @@ def test_interrupted_sweep_resumes_without_redoing_finished_blocks(
     assert (out / "results.csv").read_bytes() == (reference / "results.csv").read_bytes()
 
 
-def test_a_directory_of_another_sweep_is_refused(reference, capsys):
+@pytest.mark.parametrize(
+    "change,named",
+    [
+        (["--seed", "1"], "seed 0 there, 1 here"),
+        (["--env-kwargs", "max_episode_steps=121"], "max_episode_steps 120 there, 121 here"),
+        (["--episodes", "11"], "episodes 12 there, 11 here"),  # a sweep grows, not shrinks
+        (["--grid", "friction=0.2", "radius=15", "speed=8", "patch=none,corner"], "condition"),
+    ],
+)
+def test_a_directory_of_another_sweep_is_refused_naming_the_difference(
+    reference, capsys, change, named
+):
     out = reference
     before = {p: p.read_bytes() for p in out.rglob("*") if p.is_file()}
-    for change in (["--seed", "1"], ["--episodes", "13"]):
-        capsys.readouterr()
-        assert main(sweep_args(out, *change)) == 2
-        assert "another sweep" in capsys.readouterr().err
+    capsys.readouterr()
+    assert main(sweep_args(out, *change)) == 2
+    err = capsys.readouterr().err
+    assert "another sweep" in err and named in err, err
     assert {p: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+
+
+def block_files(out) -> dict[str, bytes]:
+    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.rglob("blocks/**/*.json"))}
+
+
+def test_a_sweep_grown_by_a_driver_and_by_episodes_runs_only_the_rest(
+    tmp_path, small_blocks, counted, capsys
+):
+    """Blocks of 5: 12 episodes are blocks of 5, 5 and 2; grown to 17, the block of 2
+    is extended to 5 (3 episodes run) and a block of 2 added."""
+
+    def args(out, drivers, episodes):
+        argv = [x for d in drivers for x in ("--driver", d)] + GRID + TIME_LIMIT
+        return argv + ["--episodes", str(episodes), "--out", str(out), "--no-progress"]
+
+    grown = tmp_path / "grown"
+    assert main(args(grown, ["path"], 12)) == 0
+    assert counted["episodes"] == 4 * 12
+    counted["episodes"] = 0
+    capsys.readouterr()
+    assert main(args(grown, ["path", "random"], 12)) == 0  # a driver more
+    assert counted["episodes"] == 4 * 12  # the random driver's only
+    assert "growing the sweep" in capsys.readouterr().out
+    counted["episodes"] = 0
+    assert main(args(grown, ["path", "random"], 17)) == 0  # episodes more
+    assert counted["episodes"] == 2 * 4 * 5  # episodes 12..16 of each driver and condition
+    assert "4 shorter blocks extended" in capsys.readouterr().out
+
+    fresh = tmp_path / "fresh"
+    counted["episodes"] = 0
+    assert main(args(fresh, ["path", "random"], 17)) == 0
+    assert counted["episodes"] == 2 * 4 * 17
+    for name in ("results.csv", "summary.md", "sweep.json"):
+        assert (grown / name).read_bytes() == (fresh / name).read_bytes(), name
+    assert block_files(grown) == block_files(fresh)
+    assert len(block_files(fresh)) == 2 * 4 * 4  # blocks of 5, 5, 5 and 2
+
+
+def test_blocks_saved_without_the_pace_fields_are_run_again(tmp_path, counted, capsys):
+    """A block written before cone_strike, target_speed and limit_speed were recorded
+    (an older version's) is run again; the rest are reused."""
+    out = tmp_path / "old"
+    argv = sweep_args(out)
+    assert main(argv) == 0
+    block = sorted(out.rglob("blocks/*/*/*.json"))[0]
+    data = json.loads(block.read_text())
+    new = data["outcomes"]
+    data["outcomes"] = [
+        {k: v for k, v in o.items() if k not in ("cone_strike", "target_speed", "limit_speed")}
+        for o in new
+    ]
+    block.write_text(json.dumps(data) + "\n")
+    results = (out / "results.csv").read_bytes()
+    counted["episodes"] = 0
+    capsys.readouterr()
+    assert main(argv) == 0
+    assert counted["episodes"] == EPISODES  # that block alone
+    assert "1 blocks saved by an older version" in capsys.readouterr().out
+    assert json.loads(block.read_text())["outcomes"] == new
+    assert (out / "results.csv").read_bytes() == results
 
 
 def test_atomic_write_leaves_the_old_file_on_a_crash(tmp_path, monkeypatch):
