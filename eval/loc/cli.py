@@ -13,17 +13,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-import gymnasium as gym
-
-from tracked_env.cluster import RayUnavailable
-
 from . import plots
+from .command import add_driver_arguments, add_run_arguments, check_run_arguments, run_command
 from .conditions import SETS, Condition, check_conditions, conditions_of, named_set, parse_grid
-from .distributed import TASK_EPISODES, RayBackend
+from .distributed import RayBackend
 from .paths import loss_episodes
 from .results import atomic_write, row, to_csv, to_json, to_markdown
 from .study import (
@@ -45,18 +41,7 @@ SWEEP_FILE = "sweep.json"
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m eval.loc", description=__doc__.split("\n\n")[0])
-    p.add_argument(
-        "--driver",
-        action="append",
-        required=True,
-        metavar="SPEC",
-        help="a driver spec (repeatable): path, path:assumed_friction=0.3, gear, random, ppo:DIR",
-    )
-    p.add_argument(
-        "--env",
-        default=None,
-        help="env id for drivers that do not imply one (default CVRT-Corner-v0)",
-    )
+    add_driver_arguments(p)
     what = p.add_mutually_exclusive_group(required=True)
     what.add_argument(
         "--grid",
@@ -65,66 +50,13 @@ def build_parser() -> argparse.ArgumentParser:
         help="axes: friction, radius, speed, patch, layout",
     )
     what.add_argument("--set", choices=sorted(SETS), help="a named, versioned evaluation set")
-    p.add_argument("--episodes", type=int, default=50, help="episodes per driver and condition")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", type=Path, required=True)
-    p.add_argument("--env-kwargs", nargs="*", default=[], metavar="KEY=VALUE")
-    p.add_argument(
-        "--slots", type=int, default=256, help="episodes run at once in the native vector env"
-    )
+    add_run_arguments(p, "episodes per driver and condition")
     p.add_argument("--paths", type=int, default=6, help="loss-of-control episodes to draw")
-    p.add_argument(
-        "--backend",
-        choices=("serial", "ray"),
-        default="serial",
-        help="serial: one native batch here; ray: tasks on a Ray cluster (the [ray] extra)",
-    )
-    p.add_argument(
-        "--address",
-        default=None,
-        help="Ray cluster to join (default: RAY_ADDRESS, else a new local loopback-only one)",
-    )
-    p.add_argument(
-        "--task-episodes",
-        type=int,
-        default=TASK_EPISODES,
-        help=f"episodes per Ray task, at least (default {TASK_EPISODES})",
-    )
-    p.add_argument("--no-progress", action="store_true")
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
-    try:
-        plan = check(args)
-    except (ValueError, gym.error.Error, RayUnavailable) as e:
-        # bad input (a driver spec, grid axis or value, env id or kwarg, another sweep's
-        # directory): named, exit code 2, nothing written
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    try:
-        return run(args, plan)
-    except _ray_errors() as e:  # a task failed past its retries: the finished blocks stay
-        print(
-            f"error: a Ray task failed ({type(e).__name__}): {e}\nthe finished blocks are "
-            f"saved in {args.out}; run the same command again to resume",
-            file=sys.stderr,
-        )
-        return 1
-    except KeyboardInterrupt:
-        print(
-            f"\ninterrupted: the finished blocks are saved in {args.out}; run the same "
-            "command again to resume",
-            file=sys.stderr,
-        )
-        return 130
-
-
-def _ray_errors() -> tuple[type[BaseException], ...]:
-    """Ray's exceptions, if Ray is loaded (it is only when the Ray backend runs)."""
-    ray = sys.modules.get("ray")
-    return (ray.exceptions.RayError,) if ray is not None else ()
+    return run_command(build_parser().parse_args(argv), check, run)
 
 
 @dataclass(frozen=True)
@@ -157,21 +89,7 @@ def check(args) -> Plan:
     """Everything checked before any work: the drivers (built once on their envs), the
     env kwargs, every condition's reset options, and ``--out`` (empty, or holding this
     sweep or one it grows). Raises ``ValueError`` naming the problem."""
-    if args.episodes < 1:
-        raise ValueError(f"--episodes must be >= 1, got {args.episodes}")
-    if args.slots < 1:
-        raise ValueError(f"--slots must be >= 1, got {args.slots}")
-    if args.task_episodes < 1:
-        raise ValueError(f"--task-episodes must be >= 1, got {args.task_episodes}")
-    if args.address and args.backend != "ray":
-        raise ValueError(f"--address {args.address} needs --backend ray")
-    if args.backend == "ray":
-        from tracked_env.cluster import connect
-
-        try:  # named now, before any file is written (RayUnavailable: no [ray] extra)
-            connect(args.address)
-        except ConnectionError as e:
-            raise ValueError(f"--backend ray: {e}") from None
+    check_run_arguments(args)
     env_kwargs = parse_env_kwargs(args.env_kwargs)
     if args.set:
         grid, version = named_set(args.set)
