@@ -235,9 +235,10 @@ def run_driver(
     progress: bool,
     backend,
     total: dict,
+    label: str = "",
 ) -> dict[Block, list]:
-    """Run (or load) one driver's blocks, print a line of what was done, add its
-    statistics to ``total``; each block's outcomes."""
+    """Run (or load) one driver's blocks, print a line of what was done (after
+    ``label``), add its statistics to ``total``; each block's outcomes."""
     got, st = run_sweep(
         d.env_id, d.env_kwargs, lambda c: c.options(d.cfg), blocks, seed, out, slots,
         progress=progress, backend=backend,
@@ -251,7 +252,8 @@ def run_driver(
         notes += f"; {st['blocks_rerun']} blocks saved by an older version without the pace "
         notes += "fields were run again"
     print(
-        f"{d.spec} on {d.env_id}: {st['episodes_run']} episodes run{on} in {st['wall_s']:.1f} s "
+        f"{label}{d.spec} on {d.env_id}: {st['episodes_run']} episodes run{on} in "
+        f"{st['wall_s']:.1f} s "
         f"({st['episodes_per_s']:.0f} episodes/s); {st['blocks_loaded']} of {len(blocks)} "
         f"blocks were done before{notes}"
     )
