@@ -178,7 +178,7 @@ def run(args, plan: Plan) -> int:
     print(
         f"\n{stats['episodes_run']} episodes run in {stats['wall_s']:.1f} s"
         + (f" ({rate:.0f} episodes/s)" if rate else "")
-        + f" over {rounds} rounds; wrote {', '.join(made)} to {out}"
+        + f" over {rounds} round{'' if rounds == 1 else 's'}; wrote {', '.join(made)} to {out}"
     )
     return 0
 
