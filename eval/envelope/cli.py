@@ -149,7 +149,8 @@ def check(args) -> Plan:
         "coarse": args.coarse,
         "rounds": args.rounds,
     }
-    check_out(args.out, SEARCH_FILE, definition, search_changes)
+    hint = "a search in the same --out may change all but the seed, env kwargs and drivers' envs"
+    check_out(args.out, SEARCH_FILE, definition, search_changes, hint)
     what = "grid " + " ".join(args.grid) if args.grid else "the env's own conditions"
     return Plan(what, conditions, drivers, search, definition)
 

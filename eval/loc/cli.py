@@ -6,7 +6,8 @@ it is asked to keep, on each surface and corner?
     python -m eval.loc --driver path --driver gear --set standard --out out/loc-standard
 
 Writes ``results.csv``, ``results.json`` (rows and a run header), ``summary.md`` and
-plots to ``--out``; run again with the same command to resume an interrupted sweep.
+plots to ``--out``; run again with the same command to resume an interrupted sweep,
+or with more drivers, conditions or episodes to grow it (the finished blocks are kept).
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ from .sweep import blocks_of
 
 #: the file in ``--out`` that holds the sweep's definition
 SWEEP_FILE = "sweep.json"
+GROW_HINT = "a sweep in the same --out may only grow (add drivers, conditions or episodes)"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -66,7 +68,6 @@ class Plan:
     what: str  # "set standard v1" or "grid friction=..."
     conditions: list[Condition]
     drivers: list[DriverEnv]  # in command-line order, without repeats
-    env_kwargs: dict
     definition: dict  # what sweep.json holds: a resumed sweep must match it
     grows: list[str]  # what this sweep adds to the one in --out (empty: none there)
 
@@ -110,8 +111,8 @@ def check(args) -> Plan:
         "set_version": version,
         "grid": {a: list(v) for a, v in grid.items()},
     }
-    grows = check_out(args.out, SWEEP_FILE, definition, sweep_changes)
-    return Plan(what, conditions, drivers, env_kwargs, definition, grows)
+    grows = check_out(args.out, SWEEP_FILE, definition, sweep_changes, GROW_HINT)
+    return Plan(what, conditions, drivers, definition, grows)
 
 
 def run(args, plan: Plan) -> int:

@@ -188,11 +188,11 @@ def growth(before: dict, now: dict, conditions) -> list[str]:
     return out
 
 
-def check_out(out: Path, name: str, definition: dict, changes) -> list[str]:
+def check_out(out: Path, name: str, definition: dict, changes, hint: str) -> list[str]:
     """Check ``--out`` for a study of ``definition`` (JSON-able): empty, or holding a
     definition file ``name`` that ``changes(before, now) -> (refused, grown)`` accepts.
     Returns what the study grows by (empty: new, or the same study); raises
-    ``ValueError`` naming every refused difference."""
+    ``ValueError`` naming every refused difference, then ``hint`` (what may change)."""
     file = out / name
     now = json.loads(json.dumps(definition))
     if file.is_file():
@@ -200,9 +200,8 @@ def check_out(out: Path, name: str, definition: dict, changes) -> list[str]:
         refused, grown = changes(before, now)
         if refused:
             raise ValueError(
-                f"{out} holds another sweep ({file}): {'; '.join(refused)}. A sweep in the "
-                "same --out may only grow (add drivers, conditions or episodes): use a new "
-                "--out or delete it"
+                f"{out} holds another sweep ({file}): {'; '.join(refused)}. {hint[0].upper()}"
+                f"{hint[1:]}: use a new --out or delete it"
             )
         return grown
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
