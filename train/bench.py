@@ -79,12 +79,15 @@ def measure(
     }
 
 
-def measure_all(timesteps: int = 100_000, threads: int = 1) -> list[dict[str, Any]]:
-    """Both CVR(T) envs with the shipped hyperparameters, then Pendulum-v1 with SB3's
-    defaults, in one run (same machine state)."""
-    import tracked_env
+#: the envs whose training throughput is measured: one of each action mode
+BENCH_ENVS = ("CVRT-Corner-v0", "CVRT-CornerGear-v0")
 
-    rows = [measure(env_id, timesteps, threads=threads) for env_id in tracked_env.ENV_IDS]
+
+def measure_all(timesteps: int = 100_000, threads: int = 1) -> list[dict[str, Any]]:
+    """Both action modes (the corner envs; the other courses share their physics and
+    hyperparameters) with the shipped hyperparameters, then Pendulum-v1 with SB3's
+    defaults, in one run (same machine state)."""
+    rows = [measure(env_id, timesteps, threads=threads) for env_id in BENCH_ENVS]
     rows.append(measure(REFERENCE_ENV, max(timesteps // 10, 2048), None, threads=threads))
     return rows
 
