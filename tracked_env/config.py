@@ -526,6 +526,20 @@ SETTINGS: tuple[Setting, ...] = (
         "speed straight ahead at reset, settled on the suspension",
     ),
     Setting(
+        "initial_offset",
+        None,
+        "initial_offset",
+        Span(-5.0, 5.0, "m"),
+        "start left of the centreline, drawn per episode (the lane change: +-0.15 m)",
+    ),
+    Setting(
+        "initial_heading",
+        None,
+        "initial_heading",
+        Span(-0.5, 0.5, angle=True),
+        "start turned from the centreline, drawn per episode (the lane change: +-0.01 rad)",
+    ),
+    Setting(
         "throttle_levels",
         None,
         "throttle_levels",
@@ -743,6 +757,11 @@ class EnvConfig:
     # on wet roads, so a driver must judge where the pace is safe.
     target_speed: Range = (4.0, 12.0)
     initial_speed: Range | None = None  # [m/s] straight ahead, settled; None: the target
+    # [m] and [rad]: where the vehicle starts, left of the centreline and turned from
+    # it, drawn per episode (no draw while the range is a single value, so the corner's
+    # episodes are those of before); the lane change's defaults are its own
+    initial_offset: Range = (0.0, 0.0)
+    initial_heading: Range = (0.0, 0.0)
     throttle_levels: int = 5  # gear mode: throttle indices 0..K-1
     observe_friction: bool = False  # add the friction under each track to the observation
     preview_distances: tuple[float, ...] = (5.0, 10.0, 20.0, 40.0)  # [m] curvature preview

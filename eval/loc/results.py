@@ -147,6 +147,7 @@ def pooled(rows: list[dict]) -> dict[str, dict]:
                 "losses_of_control": 0,
                 "successes": 0,
                 **{k: 0 for k in LOC_KINDS},
+                "cone_strike": 0,
                 "speed_sum": 0.0,
             },
         )
@@ -154,7 +155,7 @@ def pooled(rows: list[dict]) -> dict[str, dict]:
         d["losses_of_control"] += r["losses_of_control"]
         d["successes"] += r["successes"]
         d["speed_sum"] += r["mean_speed"] * r["episodes"]
-        for k in LOC_KINDS:
+        for k in (*LOC_KINDS, "cone_strike"):
             d[k] += r[k]
     for d in out.values():
         n = d["episodes"]
@@ -166,6 +167,14 @@ def pooled(rows: list[dict]) -> dict[str, dict]:
     return out
 
 
+def _share(x) -> str:
+    return "-" if x is None or not math.isfinite(x) else f"{100 * x:.0f}%"
+
+
+def _num(x) -> str:
+    return "-" if x is None or not math.isfinite(x) else f"{x:.2f}"
+
+
 def to_markdown(header: dict, rows: list[dict]) -> str:
     """``summary.md``: the drivers side by side over all conditions (pooled), then per
     condition. Rates are percentages with Wilson 95% intervals."""
@@ -174,26 +183,35 @@ def to_markdown(header: dict, rows: list[dict]) -> str:
         f"({header['what']}), {header['episodes']} episodes each, seed {header['seed']}.",
         "",
         "| driver | episodes | loss of control | spin-out | rollover | road departure "
-        "| numerical | success | mean speed (m/s) |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| numerical | cone strike | success | mean speed (m/s) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, d in pooled(rows).items():
         lines.append(
             f"| `{name}` | {d['episodes']} | {_pct(d['loc_rate'], *d['loc_ci'])} "
             f"| {d['spin_out']} | {d['rollover']} | {d['road_departure']} | {d['numerical']} | "
-            f"{_pct(d['success_rate'], *d['success_ci'])} | {d['mean_speed']:.2f} |"
+            f"{d['cone_strike']} | {_pct(d['success_rate'], *d['success_ci'])} "
+            f"| {d['mean_speed']:.2f} |"
         )
-    lines += ["", "Per condition:", ""]
+    lines += [
+        "",
+        "Per condition (pace kept: mean of min(mean speed, pace) / pace over finished "
+        "episodes; overspeed: share of episodes more than 10% above the pace; limit "
+        "speed: sqrt(mu g R) on the tightest curve):",
+        "",
+    ]
     lines.append(
-        "| driver | " + " | ".join(AXES) + " | loss of control | success | mean speed (m/s) |"
+        "| driver | " + " | ".join(AXES) + " | loss of control | cone strike | success "
+        "| mean speed (m/s) | pace kept | overspeed | limit speed (m/s) |"
     )
-    lines.append("|---" * (len(AXES) + 4) + "|")
+    lines.append("|---" * (len(AXES) + 8) + "|")
     for r in rows:
         cells = " | ".join(f"{r[a]:g}" if isinstance(r[a], float) else str(r[a]) for a in AXES)
         lines.append(
             f"| `{r['driver']}` | {cells} "
-            f"| {_pct(r['loc_rate'], r['wilson_low'], r['wilson_high'])} "
+            f"| {_pct(r['loc_rate'], r['wilson_low'], r['wilson_high'])} | {r['cone_strike']} "
             f"| {_pct(r['success_rate'], r['success_low'], r['success_high'])} "
-            f"| {r['mean_speed']:.2f} |"
+            f"| {r['mean_speed']:.2f} | {_share(r['pace_kept'])} | {_share(r['overspeed'])} "
+            f"| {_num(r['limit_speed'])} |"
         )
     return "\n".join(lines) + "\n"

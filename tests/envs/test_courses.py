@@ -157,8 +157,12 @@ def test_driving_straight_ahead_strikes_the_offset_lanes_first_cone():
     """Straight ahead at 6 m/s the entry lane is clear (1.1 < 1.335 m) and the hull's
     nose reaches the offset lane (from x = 65 m, cone lines y 2.165-5.055 m) with its
     centre at x = 65 - 2.395: the first strike is there, within one step of 0.6 m."""
-    env = gym.make(LANE_CHANGE_ID, friction=0.84, target_speed=6.0)
-    env.reset(seed=0)
+    env = gym.make(LANE_CHANGE_ID, friction=0.84, target_speed=6.0, initial_offset=0.0)
+    env.reset(seed=0, options={})
+    assert env.unwrapped.cfg.initial_heading != (0.0, 0.0)  # the lane change's spread ...
+    env = gym.make(LANE_CHANGE_ID, friction=0.84, target_speed=6.0, initial_offset=0.0,
+                   initial_heading=0.0)  # fmt: skip
+    env.reset(seed=0)  # ... off: dead on the centreline, straight ahead
     a = np.full(2, 6.0 / env.unwrapped.cfg.max_track_speed, dtype=np.float32)
     for _ in range(300):
         _, _, term, _, info = env.step(a)
@@ -276,3 +280,22 @@ def test_layout_option_off_the_lane_change_is_refused():
     with pytest.raises(ValueError, match="option 'layout' applies to the lane change"):
         env.reset(options={"layout": "iso3888-2"})
     env.close()
+
+
+def test_lane_change_start_spread_is_drawn_and_the_corner_has_none():
+    """The lane change starts each episode within +-0.15 m and +-0.01 rad of the entry
+    lane's centreline (so the episodes of a condition differ); the corner starts dead
+    on it, as before courses were data."""
+    env = gym.make(LANE_CHANGE_ID)
+    starts = []
+    for seed in range(6):
+        _, info = env.reset(seed=seed)
+        starts.append((info["y"], info["yaw"]))
+    y, yaw = np.array(starts).T
+    assert np.all(np.abs(y) <= 0.15) and np.all(np.abs(yaw) <= 0.01)
+    assert len(set(y)) == 6 and np.ptp(y) > 0.05
+    corner = gym.make("CVRT-Corner-v0")
+    _, info = corner.reset(seed=0)
+    assert info["y"] == 0.0 and info["yaw"] == 0.0
+    env.close()
+    corner.close()

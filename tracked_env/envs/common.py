@@ -10,6 +10,16 @@ import numpy as np
 from gymnasium import spaces
 
 RENDER_MODES = ["rgb_array"]
+#: The kwargs ``CVRT-Course-v0`` and ``CVRT-LaneChange-v0`` add under the user's. In the
+#: lane change a driver lines up at the start within 0.15 m and 0.6 deg of the lane's
+#: centreline (assumed: with no spread, every episode of a condition would be one and
+#: the same, and a rate over them would mean nothing).
+COURSE_KWARGS = {"course": "s_bend"}
+LANE_CHANGE_KWARGS = {
+    "course": "lane_change",
+    "initial_offset": (-0.15, 0.15),
+    "initial_heading": (-0.01, 0.01),
+}
 #: Batch ``info`` entries that are not per-env quantities (the autoreset's).
 AUTORESET_KEYS = ("final_obs", "final_info")
 

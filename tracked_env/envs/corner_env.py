@@ -16,7 +16,15 @@ from gymnasium.error import ResetNeeded
 from ..actions import action_space, check_actions
 from ..config import EnvConfig, make_config, parse_options
 from ..task import CornerTask
-from .common import RENDER_MODES, check_render_mode, info_rows, observation_space, with_defaults
+from .common import (
+    COURSE_KWARGS,
+    LANE_CHANGE_KWARGS,
+    RENDER_MODES,
+    check_render_mode,
+    info_rows,
+    observation_space,
+    with_defaults,
+)
 from .docs import ENV_DOC
 
 _FIRST = np.zeros(1, dtype=np.int64)
@@ -89,7 +97,7 @@ class CourseEnv(CornerEnv):
     """``CVRT-Course-v0``: any course (``course=`` a preset name or a list of pieces;
     default the S-bend); ``action_mode="gear"`` for the gear controls."""
 
-    course_defaults = {"course": "s_bend"}
+    course_defaults = COURSE_KWARGS
 
 
 class LaneChangeEnv(CornerEnv):
@@ -97,4 +105,4 @@ class LaneChangeEnv(CornerEnv):
     ``"iso3888-2"``), cones and cone strikes; ``action_mode="gear"`` for the gear
     controls."""
 
-    course_defaults = {"course": "lane_change"}
+    course_defaults = LANE_CHANGE_KWARGS

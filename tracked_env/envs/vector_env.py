@@ -42,7 +42,14 @@ from gymnasium.vector.utils import batch_space
 from ..actions import action_space, check_actions
 from ..config import EpisodeOptions, make_config, parse_options
 from ..task import CornerTask
-from .common import RENDER_MODES, check_render_mode, observation_space, with_defaults
+from .common import (
+    COURSE_KWARGS,
+    LANE_CHANGE_KWARGS,
+    RENDER_MODES,
+    check_render_mode,
+    observation_space,
+    with_defaults,
+)
 
 AUTORESET_MODES = (AutoresetMode.SAME_STEP, AutoresetMode.NEXT_STEP, AutoresetMode.DISABLED)
 
@@ -276,10 +283,10 @@ class CornerGearVectorEnv(CornerVectorEnv):
 class CourseVectorEnv(CornerVectorEnv):
     """``num_envs`` vehicles of ``CVRT-Course-v0`` in one batch."""
 
-    course_defaults = {"course": "s_bend"}
+    course_defaults = COURSE_KWARGS
 
 
 class LaneChangeVectorEnv(CornerVectorEnv):
     """``num_envs`` vehicles of ``CVRT-LaneChange-v0`` in one batch."""
 
-    course_defaults = {"course": "lane_change"}
+    course_defaults = LANE_CHANGE_KWARGS

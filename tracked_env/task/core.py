@@ -19,6 +19,7 @@ from ..config import EnvConfig, EpisodeOptions
 from ..courses import describe
 from ..events import loss_of_control
 from ..physics import VehicleBatch
+from ..physics import layout as L
 from ..terrain import friction_maps
 from .episode import Settler, sample_episode
 from .gates import cone_strikes, road_departures
@@ -69,6 +70,8 @@ class CornerTask:
             for m, d in zip(start.friction_overrides, maps, strict=True)
         ]
         states = self.settler.states(start.speed)
+        states[:, L.Y] = start.offset  # the courses start at the origin heading +x
+        states[:, L.PSI] = start.heading
         for j, i in enumerate(idx):
             self.batch.set_map(int(i), maps[j][0])
             self.batch.reset(int(i), states[j])

@@ -35,6 +35,8 @@ class EpisodeStart(NamedTuple):
     friction_draws: list[dict]  # terrain.draw_friction's numbers, one per episode
     friction_configs: list[FrictionConfig]  # the scenarios each was drawn from
     friction_overrides: list[FrictionMap | None]  # a map given in the options, or None
+    offset: np.ndarray  # (k,) [m] start left of the centreline (the course starts at y 0)
+    heading: np.ndarray  # (k,) [rad] start yaw from the centreline's (heading 0)
 
 
 def sample_episode(
@@ -43,6 +45,7 @@ def sample_episode(
     """Draw k episodes, episode j from ``rngs[j]`` with overrides ``options[j]``."""
     cc = cfg.course
     rows, targets, speeds, draws, fcfgs, fmaps = [], [], [], [], [], []
+    offsets, headings = [], []
     specs = {None: cc.piece_specs(cfg.vehicle)}
     for rng, opts in zip(rngs, options, strict=True):
         # every sample is drawn even when overridden: same stream, same later episodes
@@ -72,13 +75,25 @@ def sample_episode(
             speed = float(rng.uniform(*cfg.initial_speed))
         targets.append(target)
         speeds.append(speed if opts.initial_speed is None else opts.initial_speed)
+        # drawn only where the range is one (the corner's stream is as before)
+        offsets.append(_draw(rng, cfg.initial_offset))
+        headings.append(_draw(rng, cfg.initial_heading))
         fcfgs.append(fcfg)
         fmaps.append(fr if isinstance(fr, FrictionMap) else None)
     courses = np.array(rows, dtype=np.float64).reshape(-1, C.NCOURSE)
     speed = np.array(speeds, dtype=np.float64)
     gear, throttle = initial_gear(speed, [o.gear for o in options], cfg)
     target = np.array(targets, dtype=np.float64)
-    return EpisodeStart(courses, target, speed, gear, throttle, draws, fcfgs, fmaps)
+    return EpisodeStart(
+        courses, target, speed, gear, throttle, draws, fcfgs, fmaps,
+        np.array(offsets, dtype=np.float64), np.array(headings, dtype=np.float64),
+    )  # fmt: skip
+
+
+def _draw(rng: np.random.Generator, span: tuple[float, float]) -> float:
+    """A uniform draw from ``span``, or its value, without a draw, when it is one."""
+    lo, hi = span
+    return float(rng.uniform(lo, hi)) if hi > lo else lo
 
 
 def initial_gear(
