@@ -25,6 +25,7 @@ from eval.loc.command import (
     add_driver_arguments,
     add_run_arguments,
     check_run_arguments,
+    closing_line,
     run_command,
 )
 from eval.loc.conditions import AXES, BOUNDS, Condition, check_conditions, conditions_of, parse_grid
@@ -176,11 +177,8 @@ def run(args, plan: Plan) -> int:
         made.append("envelope.png")
     print(to_markdown(header, rows), end="")
     rate = header["run"]["episodes_per_s"]
-    print(
-        f"\n{stats['episodes_run']} episodes run in {stats['wall_s']:.1f} s"
-        + (f" ({rate:.0f} episodes/s)" if rate else "")
-        + f" over {rounds} round{'' if rounds == 1 else 's'}; wrote {', '.join(made)} to {out}"
-    )
+    rounds_text = f" over {rounds} round{'' if rounds == 1 else 's'}"
+    print(closing_line(stats, rate, False, f"{rounds_text}; wrote {', '.join(made)} to {out}"))
     return 0
 
 

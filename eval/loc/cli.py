@@ -18,7 +18,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from . import plots
-from .command import add_driver_arguments, add_run_arguments, check_run_arguments, run_command
+from .command import (
+    add_driver_arguments,
+    add_run_arguments,
+    check_run_arguments,
+    closing_line,
+    run_command,
+)
 from .conditions import SETS, Condition, check_conditions, conditions_of, named_set, parse_grid
 from .distributed import RayBackend
 from .paths import loss_episodes
@@ -153,11 +159,8 @@ def run(args, plan: Plan) -> int:
         made.append("loss_paths.png")
     print(summary.split("\n\nPer condition")[0])
     rate = header["run"]["episodes_per_s"]
-    print(
-        f"\n{stats['episodes_run']} episodes run in {stats['wall_s']:.1f} s"
-        + (f" ({rate:.0f} episodes/s, {60 * rate:.0f} per minute)" if rate else "")
-        + f"; wrote results.csv, results.json, summary.md{''.join(', ' + m for m in made)} to {out}"
-    )
+    wrote = f"; wrote results.csv, results.json, summary.md{''.join(', ' + m for m in made)}"
+    print(closing_line(stats, rate, True, f"{wrote} to {out}"))
     return 0
 
 

@@ -82,6 +82,16 @@ def check_run_arguments(args) -> None:
             raise ValueError(f"--backend ray: {e}") from None
 
 
+def closing_line(stats: dict, rate: float | None, per_minute: bool, wrote: str) -> str:
+    """The last line a study prints: episodes, time and rate, and what it wrote."""
+    speed = f"{rate:.0f} episodes/s" + (f", {60 * rate:.0f} per minute" if per_minute else "")
+    return (
+        f"\n{stats['episodes_run']} episodes run in {stats['wall_s']:.1f} s"
+        + (f" ({speed})" if rate else "")
+        + wrote
+    )
+
+
 def run_command(args, check: Callable, run: Callable) -> int:
     """``run(args, check(args))`` with the exit codes of the module docstring."""
     try:

@@ -26,18 +26,6 @@ BASE += ["--threshold", "0.3", "--env-kwargs", "max_episode_steps=200", "--no-pr
 DRIVERS = ["--driver", "path", "--driver", "random"]
 
 
-@pytest.fixture
-def counted(monkeypatch):
-    count = {"episodes": 0}
-
-    def counting(driver, env_id, jobs, env_kwargs, slots, on_outcome=None):
-        count["episodes"] += len(jobs)
-        return real_run_jobs(driver, env_id, jobs, env_kwargs, slots, on_outcome=on_outcome)
-
-    monkeypatch.setattr(sweep_module, "run_jobs", counting)
-    return count
-
-
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):
     out = tmp_path_factory.mktemp("envelope") / "ref"

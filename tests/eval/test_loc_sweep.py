@@ -50,19 +50,6 @@ def small_blocks(monkeypatch):
     monkeypatch.setattr(sweep_module, "BLOCK", 5)
 
 
-@pytest.fixture
-def counted(monkeypatch):
-    """The number of episodes ``run_jobs`` runs, as the sweep calls it."""
-    count = {"episodes": 0}
-
-    def counting(driver, env_id, jobs, env_kwargs, slots, on_outcome=None):
-        count["episodes"] += len(jobs)
-        return real_run_jobs(driver, env_id, jobs, env_kwargs, slots, on_outcome=on_outcome)
-
-    monkeypatch.setattr(sweep_module, "run_jobs", counting)
-    return count
-
-
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):
     """One uninterrupted sweep with the default slots, which the others must equal."""
