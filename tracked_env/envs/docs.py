@@ -25,9 +25,20 @@ ENV_DOC = f"""
 ## Description
 
 A CVR(T) skid-steered tracked vehicle (D. J. Purdy's six-degree-of-freedom model) on a
-course of an approach straight, a corner and an exit straight, on variable friction
-(uniform wet-to-dry, a low-friction patch on the corner, split friction, a friction
-step). Get round without spinning out, rolling over or leaving the road.
+course, on variable friction (uniform wet-to-dry, a low-friction patch on a corner,
+split friction, a friction step). Get round without spinning out, rolling over or
+leaving the road, and through a lane change's gates without striking a cone.
+
+- `CVRT-Corner-v0`, `CVRT-CornerGear-v0`: an approach straight, a corner (radius,
+  angle and direction drawn per episode) and an exit straight.
+- `CVRT-Course-v0`: any course, `course=` a preset (`"s_bend"`, the default,
+  `"chicane"`, `"hairpin"`) or a list of pieces (straights, arcs, clothoids, offsets;
+  `tracked_env.courses`).
+- `CVRT-LaneChange-v0`: the double lane change of ISO 3888-1 (`layout="iso3888-1"`) or
+  ISO 3888-2 (`"iso3888-2"`): lanes between cones whose widths scale with the
+  vehicle's overall width; the footprint leaving a lane's cone lines is a cone strike.
+
+`action_mode="gear"` gives any id the gear controls below.
 
 ## Action space
 
@@ -73,8 +84,11 @@ of control (the penalty and the forfeit finish) costs more than any slowness.
   substeps; road departure at the end of the step); unless
   `terminate_on_loss_of_control=False` (a numerical failure always ends it).
   `info["cost"]` is 1.0 on every loss-of-control step.
-- Termination: reaching the end of the exit straight; `info["is_success"]` if
-  control was never lost.
+- Termination: a cone strike (courses with gates; `info["cone_strike"]`,
+  `info["failure"]` `"cone_strike"`), unless `terminate_on_cone_strike=False`; it costs
+  `reward_cone_strike` (-{_RW.cone_strike:g}) once and forfeits the finish.
+- Termination: reaching the end of the course; `info["is_success"]` if control was
+  never lost and no cone struck.
 - Truncation: the time limit (`max_episode_steps`, 600 steps = 60 s).
 
 `step` before the first `reset` raises `gymnasium.error.ResetNeeded`.
@@ -84,7 +98,8 @@ Spin-out: |side slip| > `spin_out_side_slip` (0.5236 rad = 30 deg) above 1 m/s
 Rollover: every station of one side unloaded, |roll| > `rollover_roll` (40 deg), or
 |pitch| > `rollover_pitch` (30 deg: tipping over the vehicle's end; the model has no
 suspension bump stops, so a violent brake on high friction can do it).
-Road departure: the centre of mass beyond the road edge. Numerical: the integrator
+Road departure: the centre of mass beyond the road edge (of an ungated piece; a lane
+change's open ground reaches 10 m each side). Numerical: the integrator
 diverged; the state is kept at its last good value, never NaN.
 
 ## Arguments
@@ -105,5 +120,6 @@ all N vehicles in one kernel call; autoreset same-step by default, next-step wit
 
 ## Version history
 
-- v0: initial version.
+- v0: initial version; courses as data, `CVRT-Course-v0` and `CVRT-LaneChange-v0`,
+  cone strikes and `action_mode` added with the corner's episodes unchanged.
 """
