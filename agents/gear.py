@@ -13,6 +13,10 @@ a fixed-ratio steer and a throttle.
   times the gear's turning curvature, held until it falls below ``-release`` times
   it (the turn has overtaken the demand).
   The engaged steer is read from the observation, so the driver keeps no state.
+  On a variable steer (``steering="variable"``) it steers proportionally instead: the
+  pure-pursuit curvature demand as a fraction of the gear's turning curvature at full
+  steer (Table 1's turn radius, scaled by ``steer_authority``), clipped to [-1, 1] and
+  quantised to the nearest of the ``steer_levels`` positions.
 
 Parameters (``gear:name=value,...``): ``assumed_friction``, ``margin``, ``brake``,
 ``lag``, ``lookahead``, ``min_lookahead`` as the path driver's; ``engage``, ``release``
@@ -24,12 +28,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from tracked_env.actions import full_steer_curvature
 from tracked_env.physics import gear_table
 
 from .base import Driver
 from .planning import PLAN_DEFAULTS, plan
 
-STEER_LEFT, STEER_NONE, STEER_RIGHT = 0, 1, 2  # the action's steer indices
+STEER_LEFT, STEER_NONE, STEER_RIGHT = 0, 1, 2  # the fixed steer's action indices
 
 
 class GearDriver(Driver):
@@ -47,8 +52,10 @@ class GearDriver(Driver):
             raise ValueError(f"gear driver: need engage > 0 and release >= 0, got {p}")
         gears = gear_table(self.cfg.third_gear_ratio)
         self.top = np.array([g.max_speed for g in gears])
-        self.turn_curvature = 1.0 / np.array([g.turn_radius for g in gears])
+        self.turn_curvature = full_steer_curvature(self.cfg)
         self.levels = self.cfg.throttle_levels
+        self.variable = self.cfg.steering == "variable"
+        self.steer_levels = self.cfg.steer_levels
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         p, o = self.params, self.obs
@@ -68,10 +75,13 @@ class GearDriver(Driver):
         # throttle: planned speed, with a lead on the speed error
         want = np.maximum(0.0, v + p["speed_gain"] * (v - u))
         level = np.clip(np.rint(want / self.top[gear] * (self.levels - 1)), 0, self.levels - 1)
+        k_gear = self.turn_curvature[gear]
+        if self.variable:
+            steer = self.proportional_steer(demand / k_gear)
+            return np.stack([gear, steer, level], axis=1).astype(np.int64)
         # steer with hysteresis on the curvature demand
         # judged on the curvature still missing (demand less the curvature now being
         # driven, r/u), since an engaged steer keeps turning the hull through the lag
-        k_gear = self.turn_curvature[gear]
         missing = demand - o(obs, "yaw_rate") / np.maximum(np.abs(u), 1.0)
         engaged = np.rint(o(obs, "steer"))  # +1 left, 0, -1 right
         steer = np.full(n, STEER_NONE)
@@ -82,3 +92,9 @@ class GearDriver(Driver):
         steer[hold_left & (steer == STEER_NONE)] = STEER_LEFT
         steer[hold_right & (steer == STEER_NONE)] = STEER_RIGHT
         return np.stack([gear, steer, level], axis=1).astype(np.int64)
+
+    def proportional_steer(self, fraction: np.ndarray) -> np.ndarray:
+        """(N,) the variable steer's index nearest to ``fraction`` (+1 full left),
+        clipped: index i is the fraction (L - 1 - 2 i) / (L - 1)."""
+        last = self.steer_levels - 1
+        return np.rint((1.0 - np.clip(fraction, -1.0, 1.0)) * last / 2).astype(np.int64)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from tracked_env.actions import gear_nvec
+
 from .base import Driver
 
 
@@ -23,7 +25,7 @@ class RandomDriver(Driver):
             seed = int(rng.integers(2**31)) if rng is not None else 0
         self.rng = np.random.default_rng(seed)
         mode = self.cfg.action_mode
-        self.high = None if mode == "tracks" else np.array([7, 3, self.cfg.throttle_levels])
+        self.high = None if mode == "tracks" else gear_nvec(self.cfg)
 
     def act(self, obs: np.ndarray) -> np.ndarray:
         n = obs.shape[0]

@@ -4,11 +4,26 @@ and the one mapping from an action to belt commands.
 - ``tracks`` (``CVRT-Corner-v0``): ``Box(-1, 1, (2,), float32)``, the left and right
   commanded belt speeds as fractions of ``max_track_speed``. Values outside [-1, 1]
   are clipped (as SB3 does for Box actions); NaN or inf raise.
-- ``gear`` (``CVRT-CornerGear-v0``): ``MultiDiscrete([7, 3, K])``: gear index 0..6
-  (gears 1..7), steer index (0 left, 1 straight, 2 right, at the gear's fixed steer
-  ratio), throttle index 0..K-1 (fraction ``i/(K-1)`` of the gear's maximum speed).
-  Out-of-range indices raise. The gear, steer and throttle become belt speeds through
-  the CVR(T)'s controlled differential (:func:`differential_speeds`).
+- ``gear`` (``CVRT-CornerGear-v0``): ``MultiDiscrete([7, S, K])``: gear index 0..6
+  (gears 1..7), steer index 0..S-1, throttle index 0..K-1 (fraction ``i/(K-1)`` of the
+  gear's maximum speed). Out-of-range indices raise. The steer system
+  (``steering``):
+
+  - ``"fixed"`` (default), ``S = 3``: 0 left, 1 straight, 2 right, at the gear's
+    fixed steer ratio: the CVR(T)'s controlled differential
+    (:func:`differential_speeds`).
+  - ``"variable"``, ``S = steer_levels`` (L, odd): index i is the steer fraction
+    ``s = (L - 1 - 2 i) / (L - 1)``, +1 full left (index 0) to -1 full right, 0 in
+    the middle; the belt speed difference is ``s A`` times the fixed steer's at that
+    gear and throttle (:func:`variable_steer_speeds`: proportional to the fraction
+    and to engine speed), so 3 levels are the fixed steer, to the bit.
+
+  ``steer_authority`` A (default 1) scales either system's difference. No steer servo
+  lag is modelled: the transmission's 1 s first-order lag on each belt (kernel) already
+  filters every belt command, and a steer unit's servo (a hydrostatic unit's swash
+  plate: an assumed tenth of a second or so) is much faster than that. No pivot turn
+  in neutral: the gear index has no neutral, and adding one would change the default
+  action space.
 """
 
 from __future__ import annotations
@@ -24,16 +39,36 @@ from .physics import gear_table
 from .physics.driveline import (  # noqa: F401 (differential_speeds: the law, re-exported)
     differential_speeds,
     differential_speeds_unchecked,
+    variable_steer_speeds,
 )
 
 #: Steer index of the gear action -> steer sign (+1 left turn, ISO 8855).
 STEER_SIGN = np.array([1, 0, -1])
 
 
+def steer_positions(cfg: EnvConfig) -> int:
+    """The number of steer indices of the gear controls: 3 fixed, ``steer_levels`` variable."""
+    return cfg.steer_levels if cfg.steering == "variable" else len(STEER_SIGN)
+
+
+def gear_nvec(cfg: EnvConfig) -> np.ndarray:
+    """The gear action's index counts: (7 gears, steer positions, throttle levels)."""
+    return np.array([7, steer_positions(cfg), cfg.throttle_levels], dtype=np.int64)
+
+
+def steer_fractions(cfg: EnvConfig) -> np.ndarray:
+    """(S,) the steer fraction of each steer index: +1 full left (index 0) to -1 full
+    right; the fixed steer's are its signs (int), +1, 0, -1."""
+    if cfg.steering != "variable":
+        return STEER_SIGN
+    last = cfg.steer_levels - 1
+    return (last - 2.0 * np.arange(cfg.steer_levels)) / last  # exact 0 in the middle
+
+
 def action_space(cfg: EnvConfig) -> spaces.Space:
     if cfg.action_mode == "tracks":
         return spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
-    return spaces.MultiDiscrete(np.array([7, 3, cfg.throttle_levels], dtype=np.int64))
+    return spaces.MultiDiscrete(gear_nvec(cfg))
 
 
 def check_actions(actions, cfg: EnvConfig, n: int, single: bool) -> np.ndarray:
@@ -62,7 +97,7 @@ def check_actions(actions, cfg: EnvConfig, n: int, single: bool) -> np.ndarray:
                 f"gear action must be whole indices, got {np.asarray(actions).tolist()}"
             )
     a = a.astype(np.int64)
-    high = np.array([7, 3, cfg.throttle_levels])
+    high = gear_nvec(cfg)
     bad = (a < 0) | (a >= high)
     if bad.any():
         row, col = np.argwhere(bad)[0]
@@ -82,7 +117,7 @@ class Command(NamedTuple):
 
     belts: np.ndarray  # (N, 2) [m/s] commanded left and right belt speeds
     gear: np.ndarray | None  # (N,) 1..7, gear mode only (else None: unchanged)
-    steer: np.ndarray | None  # (N,) +1 left, 0, -1 right
+    steer: np.ndarray | None  # (N,) fixed: int +1 left, 0, -1 right; variable: fraction
     throttle: np.ndarray | None  # (N,) fraction of the gear's maximum speed
 
 
@@ -108,16 +143,29 @@ def command(actions: np.ndarray, cfg: EnvConfig) -> Command:
     """Belt commands of checked actions (N, 2) (tracks) or (N, 3) (gear).
 
     Tracks: ``clip(action, -1, 1) * max_track_speed``. Gear: mean speed = throttle
-    fraction x the gear's maximum speed, split by :func:`differential_speeds` at the
-    gear's steer ratio.
+    fraction x the gear's maximum speed, split at the gear's steer ratio by the steer
+    fraction of the steer index (:func:`steer_fractions`): the fixed steer's
+    :func:`differential_speeds`, of which :func:`variable_steer_speeds` is the
+    proportional generalisation (the same floats at fractions +1, 0, -1 and A = 1).
     """
     if cfg.action_mode == "tracks":
         return Command(np.clip(actions, -1.0, 1.0) * cfg.max_track_speed, None, None, None)
     top, ratio = gear_arrays(cfg.third_gear_ratio)
     gear_idx, steer_idx, level = actions[:, 0], actions[:, 1], actions[:, 2]
-    steer = STEER_SIGN[steer_idx]
+    steer = steer_fractions(cfg)[steer_idx]
     throttle = level / (cfg.throttle_levels - 1)
     mean = throttle * top[gear_idx]
     # indices checked by check_actions, ratios from Table 1: no re-check
-    left, right = differential_speeds_unchecked(mean, ratio[gear_idx], steer)
+    if cfg.steering == "fixed" and cfg.steer_authority == 1.0:
+        left, right = differential_speeds_unchecked(mean, ratio[gear_idx], steer)
+    else:
+        left, right = variable_steer_speeds(mean, ratio[gear_idx], steer, cfg.steer_authority)
     return Command(np.stack([left, right], axis=1), gear_idx + 1, steer, throttle)
+
+
+def full_steer_curvature(cfg: EnvConfig) -> np.ndarray:
+    """[1/m] (7,) each gear's turning curvature at full steer: [P] Table 1's measured
+    turn radius, scaled by ``steer_authority`` (the kinematic curvature dV / (B V_m)
+    is proportional to the difference)."""
+    gears = gear_table(cfg.third_gear_ratio)
+    return cfg.steer_authority / np.array([g.turn_radius for g in gears])

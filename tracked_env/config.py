@@ -32,11 +32,15 @@ Range = tuple[float, float]
 
 SCENARIOS = ("uniform", "patch", "split", "step")
 ACTION_MODES = ("tracks", "gear")
+#: the gear controls' steer systems (``tracked_env.actions``)
+STEERING = ("fixed", "variable")
 #: course kinds: the corner, open ground, the double lane change, the presets, and
 #: ``"custom"`` (a list of pieces)
 COURSE_NAMES = ("corner", "open", "lane_change", *PRESETS)
 #: default relative weights of the scenarios, in SCENARIOS order
 DEFAULT_WEIGHTS = (0.4, 0.2, 0.2, 0.2)
+#: the variable steer's default number of positions (:class:`EnvConfig`)
+STEER_LEVELS = 9
 DIRECTIONS = {"left": 1, "right": -1, "random": 0, 1: 1, -1: -1, 0: 0}
 N_GEARS = 7
 
@@ -54,12 +58,14 @@ def _is_number(value: Any) -> bool:
 
 @dataclass(frozen=True)
 class Number:
-    """A finite number in ``[lo, hi]``; ``angle``: radians, a value > ``hi`` hints degrees."""
+    """A finite number in ``[lo, hi]`` (``(lo, hi]`` if ``open_lo``); ``angle``: radians,
+    a value > ``hi`` hints degrees."""
 
     lo: float = -math.inf
     hi: float = math.inf
     unit: str = ""
     angle: bool = False
+    open_lo: bool = False
 
     def __call__(self, name: str, value: Any) -> float:
         if not _is_number(value):
@@ -70,15 +76,19 @@ class Number:
                 f"{name} is in radians and must be <= {self.hi:.4g}, got {value!r} "
                 f"(for degrees use math.radians)"
             )
-        if not (math.isfinite(v) and self.lo <= v <= self.hi):
+        above = v > self.lo if self.open_lo else v >= self.lo
+        if not (math.isfinite(v) and above and v <= self.hi):
             raise ValueError(
-                f"{name} must be a finite number in [{self.lo:g}, {self.hi:g}], got {value!r}"
+                f"{name} must be a finite number in {self._interval('g')}, got {value!r}"
             )
         return v
 
+    def _interval(self, f: str) -> str:
+        return f"{'(' if self.open_lo else '['}{self.lo:{f}}, {self.hi:{f}}]"
+
     def describe(self) -> str:
         unit = "rad" if self.angle else self.unit
-        return f"number in [{self.lo:.4g}, {self.hi:.4g}]" + (f" {unit}" if unit else "")
+        return f"number in {self._interval('.4g')}" + (f" {unit}" if unit else "")
 
 
 @dataclass(frozen=True)
@@ -132,18 +142,22 @@ class OrNone:
 
 @dataclass(frozen=True)
 class Integer:
+    """An int in ``lo..hi``; ``odd``: an odd one only."""
+
     lo: int
     hi: int
+    odd: bool = False
 
     def __call__(self, name: str, value: Any) -> int:
+        want = f"{'an odd' if self.odd else 'an'} int in {self.lo}..{self.hi}"
         if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-            raise ValueError(f"{name} must be an int in {self.lo}..{self.hi}, got {value!r}")
-        if not self.lo <= value <= self.hi:
-            raise ValueError(f"{name} must be an int in {self.lo}..{self.hi}, got {value!r}")
+            raise ValueError(f"{name} must be {want}, got {value!r}")
+        if not self.lo <= value <= self.hi or (self.odd and value % 2 == 0):
+            raise ValueError(f"{name} must be {want}, got {value!r}")
         return int(value)
 
     def describe(self) -> str:
-        return f"int in {self.lo}..{self.hi}"
+        return f"{'odd ' if self.odd else ''}int in {self.lo}..{self.hi}"
 
 
 @dataclass(frozen=True)
@@ -548,6 +562,33 @@ SETTINGS: tuple[Setting, ...] = (
         modes=("gear",),
     ),
     Setting(
+        "steering",
+        None,
+        "steering",
+        Choice(STEERING),
+        "the steer: `'fixed'` (the TN15X: left / none / right at the gear's ratio) or"
+        " `'variable'` (`steer_levels` positions, difference proportional to the fraction)",
+        modes=("gear",),
+    ),
+    Setting(
+        "steer_levels",
+        None,
+        "steer_levels",
+        Integer(3, 101, odd=True),
+        "a variable steer's positions: index 0 full left to L-1 full right, the middle"
+        " one straight (`steering='variable'` only)",
+        modes=("gear",),
+    ),
+    Setting(
+        "steer_authority",
+        None,
+        "steer_authority",
+        Number(0.0, 10.0, open_lo=True),
+        "what-if: the scale of the steer's largest belt speed difference; 1: the TN15X's,"
+        " 2 (n-1)/(n+1) x the mean belt speed at that gear and throttle",
+        modes=("gear",),
+    ),
+    Setting(
         "observe_friction",
         None,
         "observe_friction",
@@ -763,6 +804,19 @@ class EnvConfig:
     initial_offset: Range = (0.0, 0.0)
     initial_heading: Range = (0.0, 0.0)
     throttle_levels: int = 5  # gear mode: throttle indices 0..K-1
+    # gear mode's steer system: "fixed" (the CVR(T)'s TN15X, [P] Sec. 2 and Table 1) or
+    # "variable" (an infinitely variable steer on the same vehicle, as the hydrostatic
+    # steer units of Challenger 2 and Warrior give, [P] Sec. 1); tracked_env.actions
+    steering: str = "fixed"
+    # [-] the variable steer's positions, full left to full right (odd: one is
+    # straight). Chosen: 9, steps of a quarter of full steer, so the gear driver's
+    # quantised demand is within 1/8 of full steer of the demand, in as few actions
+    # as keep a discrete policy's choice small
+    steer_levels: int = STEER_LEVELS
+    # [-] what-if scale of the steer's largest belt speed difference; 1 (the default,
+    # [P] Table 1's ratios): the TN15X's 2 (n-1)/(n+1) x mean belt speed. Used by
+    # both steer systems
+    steer_authority: float = 1.0
     observe_friction: bool = False  # add the friction under each track to the observation
     preview_distances: tuple[float, ...] = (5.0, 10.0, 20.0, 40.0)  # [m] curvature preview
     third_gear_ratio: str = "measured"  # n = 1.69, or "table" for 1.6
@@ -779,6 +833,12 @@ class EnvConfig:
                     f"{name} must be a {cls.__name__}, got {type(getattr(self, name)).__name__}"
                 )
         _check_fields(self, None)
+        if self.steering == "fixed" and self.steer_levels != STEER_LEVELS:
+            raise ValueError(
+                f"steer_levels ({self.steer_levels}) is used by steering='variable' only, "
+                f"not by the fixed steer (left / none / right): drop it or pass "
+                f"steering='variable'"
+            )
         check_course(self)
         # the physics substep must divide the control interval (raises naming both)
         substeps_per_step(self.control_dt, self.vehicle.solver.substep)
@@ -893,6 +953,7 @@ def make_config(
     unknown = sorted(set(kwargs) - set(SETTINGS_BY_NAME))
     if unknown:
         raise ValueError(unknown_names("env kwarg", unknown, ("config", *KWARGS)))
+    check_modes(kwargs, action_mode)  # before the config's own cross-field checks
     if config is None:
         cfg = EnvConfig()
     elif isinstance(config, EnvConfig):
@@ -918,9 +979,7 @@ def make_config(
             updates.setdefault(s.section, {})[s.attr] = s.check(value)
     top = updates.pop(None, {})
     sections = {name: replace(getattr(cfg, name), **attrs) for name, attrs in updates.items()}
-    cfg = replace(cfg, action_mode=action_mode, **sections, **top)
-    check_modes(kwargs, cfg.action_mode)  # against the mode the env resolved to
-    return cfg
+    return replace(cfg, action_mode=action_mode, **sections, **top)
 
 
 def settings_markdown() -> str:

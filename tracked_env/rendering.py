@@ -232,7 +232,8 @@ class Renderer:
             f"t {task.batch.sim_time[i]:5.1f} s   progress {task.state.progress[i]:6.1f} m",
         ]
         if task.cfg.action_mode == "gear":
-            steer = {1: "left", 0: "straight", -1: "right"}[int(task.state.steer[i])]
+            s_i = float(task.state.steer[i])
+            steer = {1.0: "left", 0.0: "straight", -1.0: "right"}.get(s_i, f"{s_i:+.2f}")
             lines.insert(1, f"gear {ep.gear[i]}  steer {steer}  throttle {ep.throttle[i]:.2f}")
         if ep.loss_of_control[i] is not None:
             lines.append(f"LOSS OF CONTROL: {ep.loss_of_control[i]}")

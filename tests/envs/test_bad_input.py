@@ -115,6 +115,9 @@ def test_the_mode_check_follows_the_table_rows():
         "max_track_speed": ("tracks",),
         "throttle_levels": ("gear",),
         "third_gear_ratio": ("gear",),
+        "steering": ("gear",),
+        "steer_levels": ("gear",),
+        "steer_authority": ("gear",),
     }
     for s in SETTINGS:
         for mode in ACTION_MODES:

@@ -1,5 +1,6 @@
 """The CVR(T)'s drive line as the gears command it: the controlled-differential steer
-of the TN15X transmission ([P] Sec. 2 and Table 1: a fixed steer ratio per gear).
+of the TN15X transmission ([P] Sec. 2 and Table 1: a fixed steer ratio per gear), and
+an infinitely variable steer on the same vehicle (:func:`variable_steer_speeds`).
 
 The transmission lag and the drive and brake limits that act on the belts are in the
 kernel (``kernel.belt_lag_rates``, ``kernel.limit_belt_rates``); this module holds the
@@ -38,4 +39,38 @@ def differential_speeds_unchecked(mean: np.ndarray, n: np.ndarray, steer: np.nda
     inner = 2.0 / (n + 1.0) * mean
     left = np.where(steer > 0, inner, np.where(steer < 0, outer, mean))
     right = np.where(steer > 0, outer, np.where(steer < 0, inner, mean))
+    return left, right
+
+
+def variable_steer_speeds(mean_speed, steer_ratio, fraction, authority=1.0):
+    """Belt speeds (left, right) [m/s] of an infinitely variable steer.
+
+    The law. The fixed steer of a gear with ratio ``n`` at mean belt speed ``V_m``
+    (throttle fraction x the gear's top speed) runs the belts apart by
+
+        dV_full = outer - inner = 2 (n - 1) / (n + 1) V_m,
+
+    proportional to engine speed, as the TN15X's steer drive (taken off the engine)
+    gives it; at every gear's top speed ([P] Table 1) dV_full is 1.6-1.9 m/s. The
+    variable steer at fraction ``s`` in [-1, 1] (+1 full left, ISO 8855) and authority
+    ``A`` (the scale of the unit's largest difference, 1: the fixed steer's) gives
+
+        dV = s A dV_full,  left = V_m - dV / 2,  right = V_m + dV / 2,
+
+    so the mean stays ``V_m`` and a left turn speeds the right (outer) belt. At
+    ``A = 1`` and ``s`` = +1, 0, -1 it is the fixed steer, and there it returns the
+    fixed steer's floats (:func:`differential_speeds_unchecked`) to the bit. With
+    ``s A (n - 1)/(n + 1) > 1`` the inner belt runs backwards (a bigger unit than
+    the TN15X's; no limit on it is modelled). Arrays broadcast together; no checks
+    (the env's config checked ``A > 0``, its action mapping ``|s| <= 1``).
+    """
+    mean = np.asarray(mean_speed, dtype=np.float64)
+    n = np.asarray(steer_ratio, dtype=np.float64)
+    s = np.asarray(fraction, dtype=np.float64)
+    half = s * authority * (n - 1.0) / (n + 1.0) * mean  # dV / 2
+    left, right = mean - half, mean + half
+    exact = (s == 0.0) | ((np.abs(s) == 1.0) & (authority == 1.0))
+    if np.any(exact):
+        fixed_l, fixed_r = differential_speeds_unchecked(mean, n, np.sign(s))
+        left, right = np.where(exact, fixed_l, left), np.where(exact, fixed_r, right)
     return left, right

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .. import course as C
-from ..actions import command
+from ..actions import command, steer_fractions
 from ..config import EnvConfig, EpisodeOptions
 from ..courses import describe
 from ..events import loss_of_control
@@ -49,7 +49,12 @@ class CornerTask:
         self.rows = observation_rows(cfg)
         self.obs_dim = len(self.rows)
         self.settler = Settler(cfg.vehicle)
-        self.state: EpisodeState = initial_state(n, self.preview.size, cfg.course.road_width)
+        # the steer as the action mapping gives it: the fixed steer's int signs, a
+        # variable steer's float fractions
+        self.steer_dtype = steer_fractions(cfg).dtype
+        self.state: EpisodeState = initial_state(
+            n, self.preview.size, cfg.course.road_width, self.steer_dtype
+        )
         self.layouts = [cfg.course.layout] * n  # each lane change episode's layout
 
     def reset(
@@ -86,7 +91,7 @@ class CornerTask:
             heading_error=where.heading_error,
             curvature=where.curvature,
             gear=start.gear,
-            steer=np.zeros(k, dtype=np.int64),
+            steer=np.zeros(k, dtype=self.steer_dtype),
             throttle=start.throttle,
             loss_of_control=np.full(k, None, dtype=object),
             had_loss=np.zeros(k, dtype=bool),

@@ -124,7 +124,7 @@ def observation_rows(cfg: EnvConfig) -> tuple[ObsRow, ...]:
     if cfg.action_mode == "gear":
         rows += [
             ObsRow("gear", "-", 1.0, "engaged gear 1..7", _episode("gear")),
-            ObsRow("steer", "-", 1.0, "+1 left, 0, -1 right", _episode("steer")),
+            ObsRow("steer", "-", 1.0, STEER_MEANING[cfg.steering], _episode("steer")),
             ObsRow("throttle", "-", 1.0, "fraction of the gear's top speed", _episode("throttle")),
         ]
     if cfg.observe_friction:
@@ -135,6 +135,11 @@ def observation_rows(cfg: EnvConfig) -> tuple[ObsRow, ...]:
     return tuple(rows)
 
 
+#: the ``steer`` row's meaning on each steer system
+STEER_MEANING = {
+    "fixed": "+1 left, 0, -1 right",
+    "variable": "steer fraction, +1 full left .. -1 full right",
+}
 #: [1/m] scale of the curvature preview entries (a 10 m radius reads 1).
 CURVATURE_SCALE = 0.1
 

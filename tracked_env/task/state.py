@@ -27,7 +27,7 @@ class EpisodeState(NamedTuple):
     heading_error: np.ndarray  # (N,) [rad] heading minus the centreline's, wrapped
     curvature: np.ndarray  # (N, P) [1/m] centreline curvature at the preview distances
     gear: np.ndarray  # (N,) int 1..7 (gear mode; 3 in tracks mode)
-    steer: np.ndarray  # (N,) int +1 left, 0, -1 right
+    steer: np.ndarray  # (N,) fixed steer: int +1 left, 0, -1 right; variable: the fraction
     throttle: np.ndarray  # (N,) fraction of the gear's maximum speed
     loss_of_control: np.ndarray  # (N,) object: the last step's kind (events.py) or None
     had_loss: np.ndarray  # (N,) bool: control lost at some step of this episode
@@ -38,8 +38,11 @@ class EpisodeState(NamedTuple):
     friction: np.ndarray  # (N,) object: the episode's friction description (dict)
 
 
-def initial_state(n: int, n_preview: int, road_width: float) -> EpisodeState:
-    """A placeholder state before the first reset (a 20 m, 90 deg left corner)."""
+def initial_state(
+    n: int, n_preview: int, road_width: float, steer_dtype: type = np.int64
+) -> EpisodeState:
+    """A placeholder state before the first reset (a 20 m, 90 deg left corner);
+    ``steer_dtype``: int for the fixed steer's signs, float for a variable one's fraction."""
     course = C.make_course(20.0, 20.0, math.pi / 2, 1, 20.0, road_width)
     return EpisodeState(
         courses=np.tile(course, (n, 1)),
@@ -49,7 +52,7 @@ def initial_state(n: int, n_preview: int, road_width: float) -> EpisodeState:
         heading_error=np.zeros(n),
         curvature=np.zeros((n, n_preview)),
         gear=np.full(n, 3, dtype=np.int64),
-        steer=np.zeros(n, dtype=np.int64),
+        steer=np.zeros(n, dtype=steer_dtype),
         throttle=np.zeros(n),
         loss_of_control=np.full(n, None, dtype=object),
         had_loss=np.zeros(n, dtype=bool),
