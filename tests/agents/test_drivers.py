@@ -67,6 +67,48 @@ def test_classical_drivers_finish_an_easy_course_every_time(spec, env_id):
     assert r["mean_speed"] > 0.85 * EASY["target_speed"]  # at the pace, not crawling
 
 
+#: the steering systems issue's easy course: the S-bend, dry, a gentle pace
+EASY_S_BEND = {
+    "course": "s_bend",
+    "action_mode": "gear",
+    "friction": 0.84,
+    "target_speed": 5.0,
+    "corner_radius": (30.0, 40.0),
+}
+
+
+@pytest.mark.parametrize(
+    "steering", [{}, {"steering": "variable"}, {"steering": "variable", "steer_levels": 3}], ids=str
+)
+def test_the_gear_driver_finishes_an_easy_course_on_either_steer(steering):
+    """Hysteresis on the fixed steer, proportional steer on a variable one (9 and 3
+    levels): 20 of 20 on the easy S-bend, at the pace."""
+    kwargs = {**EASY_S_BEND, **steering}
+    r = evaluate("gear", "CVRT-Course-v0", 20, seed=0, env_kwargs=kwargs)
+    assert r["successes"] == 20 and r["losses_of_control"] == 0, r
+    assert r["mean_speed"] > 0.85 * EASY_S_BEND["target_speed"]
+
+
+def test_the_gear_driver_steers_proportionally_on_a_variable_steer():
+    """The curvature demand over the gear's full-steer curvature (Table 1's turn radius
+    x steer_authority), clipped, to the nearest of L levels (index 0 full left)."""
+    env = gym.make(GEAR, steering="variable", steer_levels=5, steer_authority=2.0, friction=0.8)
+    drv = load_driver("gear", env)
+    gears = tracked_env.physics.gear_table("measured")
+    assert drv.turn_curvature[2] == pytest.approx(2.0 / gears[2].turn_radius, rel=1e-15)
+    fractions = np.array([1.3, 1.0, 0.7, 0.3, 0.1, 0.0, -0.2, -0.6, -0.8, -5.0])
+    np.testing.assert_array_equal(drv.proportional_steer(fractions), [0, 0, 1, 1, 2, 2, 2, 3, 4, 4])
+    obs, _ = env.reset(seed=2)
+    steer = []
+    done = False
+    while not done:
+        a, _ = drv.predict(obs)
+        steer.append(a[1])
+        obs, _, term, trunc, _ = env.step(a)
+        done = term or trunc
+    assert len(set(steer)) >= 3  # graded steer through the corner, not bang-bang
+
+
 def test_an_over_confident_driver_on_ice_loses_control_more_often():
     ice = {"friction": (0.12, 0.2), "corner_radius": (10.0, 25.0), "target_speed": 9.0}
     bold = evaluate("path:assumed_friction=0.9", TRACKS, 40, seed=0, env_kwargs=ice)
