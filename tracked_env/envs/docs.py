@@ -49,6 +49,10 @@ leaving the road, and through a lane change's gates without striking a cone.
   steer index 0 left / 1 straight / 2 right (that gear's fixed steer ratio, a
   controlled differential), throttle index 0..K-1 (fraction i/(K-1) of the gear's
   maximum speed; `K = throttle_levels`, default 5). Out-of-range indices raise.
+  `steering="variable"`: `MultiDiscrete([7, L, K])`, steer index i the fraction
+  `(L-1-2i)/(L-1)` of full steer (`L = steer_levels`, odd), the belt speed difference
+  that fraction of the fixed steer's at that gear and throttle (times
+  `steer_authority`); 3 levels are the fixed steer.
 
 A first-order transmission lag (1 s) lies between command and sprocket.
 
@@ -60,9 +64,9 @@ reads the road. `CVRT-Corner-v0`:
 
 {observation_markdown("tracks")}
 
-`CVRT-CornerGear-v0` appends `gear` (1..7), `steer` (+1 left, 0, -1 right) and
-`throttle` (fraction); `observe_friction=True` appends `friction_left`,
-`friction_right`.
+`CVRT-CornerGear-v0` appends `gear` (1..7), `steer` (+1 left, 0, -1 right; a variable
+steer's fraction) and `throttle` (fraction); `observe_friction=True` appends
+`friction_left`, `friction_right`.
 
 ## Rewards
 
@@ -121,5 +125,7 @@ all N vehicles in one kernel call; autoreset same-step by default, next-step wit
 ## Version history
 
 - v0: initial version; courses as data, `CVRT-Course-v0` and `CVRT-LaneChange-v0`,
-  cone strikes and `action_mode` added with the corner's episodes unchanged.
+  cone strikes and `action_mode` added with the corner's episodes unchanged; the
+  gear controls' `steering` (`"variable"`, `steer_levels`, `steer_authority`) added
+  with the fixed steer's episodes unchanged.
 """
