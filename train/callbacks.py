@@ -1,4 +1,5 @@
-"""Callbacks: the task's statistics in the SB3 logger, and saving on a signal.
+"""Callbacks: the task's statistics in the SB3 logger and as short progress lines, and
+stopping on request.
 
 :class:`TaskStats` reads the episode-end infos (``infos[i]["episode"]`` from
 ``VecMonitor``, with the step info at done) of every episode that ends during a
@@ -8,10 +9,20 @@ rollout, and records at the rollout's end, under ``task/``:
 - ``success_rate``: share with ``is_success``;
 - ``loc_rate``, ``loc_<kind>``: share that lost control, in total and by kind (every
   kind of :data:`tracked_env.events.LOC_KINDS`, so each curve exists from the start);
+- ``timeout_rate``: share that neither finished nor lost control: the time limit
+  stopped them (so ``success_rate + loc_rate + timeout_rate = 1``);
 - ``mean_speed`` [m/s]: the info's ``mean_speed`` at done where the task provides it,
   else ``progress / sim_time``, averaged over episodes;
 - ``ep_<term>``: mean per-episode sum of every ``reward_*`` term the infos carry (the
   task names them; nothing here depends on which exist).
+
+SB3's own ``rollout/success_rate`` is dropped (its buffer is emptied before SB3 logs
+it): it was the same rate over another window (the last ``stats_window_size`` = 100
+episodes, across rollouts), so two differing success rates stood side by side in every
+table. ``rollout/ep_rew_mean`` and ``rollout/ep_len_mean`` stay SB3's (last 100).
+
+With ``line_every=N`` it also prints one line over the episodes of every ``N``
+rollouts (what ``python -m train.ppo`` shows by default instead of SB3's tables).
 
 These are statistics of the *stochastic* training policy; the deterministic policy the
 final evaluation runs can differ either way (on the shipped models: about the same for
@@ -21,7 +32,8 @@ final evaluation runs can differ either way (on the shipped models: about the sa
 from __future__ import annotations
 
 import math
-from collections import defaultdict
+from collections import Counter, defaultdict
+from collections.abc import Callable
 
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
@@ -29,6 +41,8 @@ from stable_baselines3.common.callbacks import BaseCallback
 from tracked_env.events import LOC_KINDS
 
 REWARD_PREFIX = "reward_"
+#: progress lines a run prints when no interval is given
+LINES_PER_RUN = 10
 
 
 def episode_mean_speed(info: dict) -> float:
@@ -39,21 +53,67 @@ def episode_mean_speed(info: dict) -> float:
     return float(info["progress"]) / t if t > 0 and "progress" in info else math.nan
 
 
-class TaskStats(BaseCallback):
-    """Success, loss-of-control and speed of the episodes ended in each rollout."""
+def line_interval(total_rollouts: int, lines: int = LINES_PER_RUN) -> int:
+    """Rollouts between two progress lines: about ``lines`` lines over the run."""
+    return max(1, round(total_rollouts / lines))
 
-    def __init__(self, verbose: int = 0):
-        super().__init__(verbose)
-        self._terms: np.ndarray | None = None  # (n_envs, n_terms) running sums
-        self._names: list[str] = []
-        self._reset_window()
 
-    def _reset_window(self) -> None:
+class Tally:
+    """The episodes ended in a window of training: how they ended, their speeds,
+    returns and reward-term sums."""
+
+    def __init__(self):
         self.ended = 0
         self.successes = 0
-        self.kinds: dict[str, int] = defaultdict(int)
+        self.kinds: Counter[str] = Counter()
         self.speeds: list[float] = []
+        self.returns: list[float] = []
         self.term_sums: dict[str, list[float]] = defaultdict(list)
+
+    def add(self, info: dict, terms: dict[str, float]) -> None:
+        self.ended += 1
+        self.successes += bool(info.get("is_success", False))
+        kind = info.get("loss_of_control")
+        if kind is not None:
+            self.kinds[str(kind)] += 1
+        speed = episode_mean_speed(info)
+        if math.isfinite(speed):
+            self.speeds.append(speed)
+        self.returns.append(float(info["episode"]["r"]))
+        for name, value in terms.items():
+            self.term_sums[name].append(value)
+
+    @property
+    def losses(self) -> int:
+        return sum(self.kinds.values())
+
+    @property
+    def timeouts(self) -> int:
+        """Neither a success nor a loss of control: an episode ends only by reaching the
+        end (a success unless control was lost), by a loss of control, or by the time
+        limit."""
+        return self.ended - self.successes - self.losses
+
+
+class TaskStats(BaseCallback):
+    """Success, loss-of-control, time-out and speed of the episodes ended in each
+    rollout (logged under ``task/``); with ``line_every``, a line every that many
+    rollouts, written by ``write`` (default ``print``) out of ``total`` steps."""
+
+    def __init__(
+        self,
+        line_every: int | None = None,
+        total: int | None = None,
+        write: Callable[[str], None] = print,
+        verbose: int = 0,
+    ):
+        super().__init__(verbose)
+        self.line_every, self.total, self.write = line_every, total, write
+        self._terms: np.ndarray | None = None  # (n_envs, n_terms) running sums
+        self._names: list[str] = []
+        self.rollout = Tally()
+        self.lines = Tally()
+        self._rollouts = 0
 
     def _on_step(self) -> bool:
         infos = self.locals["infos"]
@@ -67,32 +127,48 @@ class TaskStats(BaseCallback):
             info = infos[i]
             if "episode" not in info:
                 continue
-            self.ended += 1
-            self.successes += bool(info.get("is_success", False))
-            kind = info.get("loss_of_control")
-            if kind is not None:
-                self.kinds[str(kind)] += 1
-            speed = episode_mean_speed(info)
-            if math.isfinite(speed):
-                self.speeds.append(speed)
-            for j, name in enumerate(self._names):
-                self.term_sums[name].append(float(self._terms[i, j]))
+            terms = {name: float(self._terms[i, j]) for j, name in enumerate(self._names)}
+            self.rollout.add(info, terms)
+            self.lines.add(info, terms)
             self._terms[i] = 0.0
         return True
 
     def _on_rollout_end(self) -> None:
-        if self.ended:
-            n = self.ended
+        t = self.rollout
+        if t.ended:
+            n = t.ended
             self.logger.record("task/episodes", n)
-            self.logger.record("task/success_rate", self.successes / n)
-            self.logger.record("task/loc_rate", sum(self.kinds.values()) / n)
-            for kind in sorted(set(LOC_KINDS) | set(self.kinds)):
-                self.logger.record(f"task/loc_{kind}", self.kinds.get(kind, 0) / n)
-            if self.speeds:
-                self.logger.record("task/mean_speed", float(np.mean(self.speeds)))
-            for name, sums in self.term_sums.items():
+            self.logger.record("task/success_rate", t.successes / n)
+            self.logger.record("task/loc_rate", t.losses / n)
+            self.logger.record("task/timeout_rate", t.timeouts / n)
+            for kind in sorted(set(LOC_KINDS) | set(t.kinds)):
+                self.logger.record(f"task/loc_{kind}", t.kinds.get(kind, 0) / n)
+            if t.speeds:
+                self.logger.record("task/mean_speed", float(np.mean(t.speeds)))
+            for name, sums in t.term_sums.items():
                 self.logger.record(f"task/ep_{name[len(REWARD_PREFIX) :]}", float(np.mean(sums)))
-        self._reset_window()
+        self.rollout = Tally()
+        buffer = getattr(self.model, "ep_success_buffer", None)
+        if buffer is not None:
+            buffer.clear()  # SB3's rollout/success_rate: see the module docstring
+        self._rollouts += 1
+        if self.line_every and self._rollouts % self.line_every == 0:
+            self.write(self.progress_line())
+            self.lines = Tally()
+
+    def progress_line(self) -> str:
+        """The steps so far and how the episodes since the last line ended."""
+        steps = f"{self.num_timesteps:,}" + (f"/{self.total:,}" if self.total else "")
+        t = self.lines
+        if not t.ended:
+            return f"{steps} steps: no episode ended"
+        n = t.ended
+        speed = f", {np.mean(t.speeds):.2f} m/s" if t.speeds else ""
+        return (
+            f"{steps} steps, {n:,} episodes: success {t.successes / n:.3f}, "
+            f"loss of control {t.losses / n:.3f}, time-out {t.timeouts / n:.3f}{speed}, "
+            f"return {np.mean(t.returns):.1f}"
+        )
 
 
 class StopWhen(BaseCallback):

@@ -90,7 +90,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--checkpoint-freq", type=int, default=200_000, help="env steps between checkpoints"
     )
     p.add_argument("--threads", type=int, default=1, help="torch and numba threads (default 1)")
-    p.add_argument("--verbose", type=int, default=1, choices=(0, 1), help="SB3 stdout log")
+    p.add_argument(
+        "--verbose", type=int, default=0, choices=(0, 1),
+        help="0 (default): a progress bar and a short line every few rollouts; 1: SB3's "
+        "table after every rollout",
+    )  # fmt: skip
+    p.add_argument(
+        "--log-every", type=int, metavar="N",
+        help="with --verbose 0: a line every N rollouts (default: about 10 lines a run)",
+    )  # fmt: skip
     p.add_argument("--no-progress-bar", action="store_true", help="hide the progress bar")
     many = p.add_argument_group("several seeds (train.seeds)")
     many.add_argument(
@@ -216,12 +224,15 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
     Whatever happens, the model, its statistics and ``config.yml`` are saved."""
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
 
-    from .callbacks import StopWhen, TaskStats
+    from .callbacks import StopWhen, TaskStats, line_interval
 
     out: Path = s["out"]
     venv = make_env(s, s["start"])
     model = make_model(s, venv, args.verbose)
     start = model.num_timesteps
+    rollout = s["hyperparams"]["n_steps"] * s["n_envs"]
+    # the short lines stand in for SB3's tables; with --verbose 1 the tables show it all
+    every = None if args.verbose else args.log_every or line_interval(s["timesteps"] // rollout)
     checkpoints = CheckpointCallback(
         save_freq=max(args.checkpoint_freq // s["n_envs"], 1), save_path=str(out / "checkpoints"),
         name_prefix="model", save_vecnormalize=True,
@@ -239,7 +250,11 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
         model.learn(
             total_timesteps=s["timesteps"] - start,
             callback=CallbackList(
-                [TaskStats(), checkpoints, *([StopWhen(s["stop"])] if s.get("stop") else [])]
+                [
+                    TaskStats(line_every=every, total=s["timesteps"]),
+                    checkpoints,
+                    *([StopWhen(s["stop"])] if s.get("stop") else []),
+                ]
             ),
             reset_num_timesteps=False,  # the count and the schedule continue on resume
             tb_log_name="PPO",

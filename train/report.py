@@ -1,13 +1,17 @@
 """The closing table of a training run: drivers side by side on the same episodes.
 
-Every cell comes from :func:`agents.evaluate`'s result dicts (``success_rate``,
-``success_ci``, ``loc_rate``, ``loc_ci``, ``by_kind``, ``mean_speed``,
-``mean_time_s``); the verdict lines compare the Wilson 95% intervals.
+Every cell comes from :func:`agents.evaluate`'s result dicts (``episodes``,
+``successes``, ``success_rate``, ``success_ci``, ``losses_of_control``, ``loc_rate``,
+``loc_ci``, ``by_kind``, ``mean_speed``, ``mean_time_s``); the verdict lines compare
+the Wilson 95% intervals. The time-out rate is what is left: an episode that neither
+finished nor lost control was stopped by the time limit, so the three rates sum to 1.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+
+from agents.stats import wilson_interval
 
 #: The classical driver each env is compared with.
 CLASSICAL = {"CVRT-Corner-v0": "path", "CVRT-CornerGear-v0": "gear"}
@@ -16,6 +20,16 @@ CLASSICAL = {"CVRT-Corner-v0": "path", "CVRT-CornerGear-v0": "gear"}
 def rate_ci(rate: float, ci: Sequence[float]) -> str:
     """``0.812 [0.776, 0.844]``: a rate and its interval."""
     return f"{rate:.3f} [{ci[0]:.3f}, {ci[1]:.3f}]"
+
+
+def timeouts(r: Mapping) -> int:
+    """Episodes that neither finished nor lost control (the time limit ended them)."""
+    return int(r["episodes"]) - int(r["successes"]) - int(r["losses_of_control"])
+
+
+def timeout_cell(r: Mapping) -> str:
+    n = timeouts(r)
+    return rate_ci(n / r["episodes"], wilson_interval(n, r["episodes"]))
 
 
 def _kinds(by_kind: Mapping[str, int]) -> str:
@@ -41,14 +55,15 @@ def table(results: Mapping[str, Mapping], env_id: str, seed: int) -> str:
         f"Evaluation on {episodes} seeded episodes of {env_id} (seed {seed}), "
         "deterministic actions; rates with Wilson 95% intervals",
         "",
-        "| driver | success rate | loss-of-control rate | LOC by kind | mean speed | mean time |",
-        "|---|---|---|---|---|---|",
+        "| driver | success rate | loss-of-control rate | LOC by kind | time-out rate "
+        "| mean speed | mean time |",
+        "|---|---|---|---|---|---|---|",
     ]
     for name, r in rows:
         lines.append(
             f"| {name} | {rate_ci(r['success_rate'], r['success_ci'])} "
             f"| {rate_ci(r['loc_rate'], r['loc_ci'])} | {_kinds(r['by_kind'])} "
-            f"| {r['mean_speed']:.2f} m/s | {r['mean_time_s']:.1f} s |"
+            f"| {timeout_cell(r)} | {r['mean_speed']:.2f} m/s | {r['mean_time_s']:.1f} s |"
         )
     first, a = rows[0]
     for other, b in rows[1:]:

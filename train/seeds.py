@@ -33,7 +33,7 @@ from pathlib import Path
 
 from . import config_io
 from .ppo import INTERRUPTED, _raise_on_sigterm, run_one
-from .report import rate_ci
+from .report import rate_ci, timeout_cell
 from .settings import CONFIG, DEFAULT_ENV, UsageError, resolve
 
 #: Ray retries of a seed whose worker died (each retry trains from scratch)
@@ -260,16 +260,17 @@ def summarise(root: Path, seeds: list[int], status: dict[int, int]) -> str:
     lines.append(f"Seeds {', '.join(map(str, seeds))} under {root}")
     lines.append("")
     lines.append("| seed | status | steps | steps/s | success rate | loss-of-control rate "
-                 "| mean speed |")  # fmt: skip
-    lines.append("|---|---|---|---|---|---|---|")
+                 "| time-out rate | mean speed |")  # fmt: skip
+    lines.append("|---|---|---|---|---|---|---|---|")
     for n, r in per_seed.items():
         run = r["run"] or {}
         ppo = (r["eval"] or {}).get("results", {}).get("ppo")
         rates = (
             f"{rate_ci(ppo['success_rate'], ppo['success_ci'])} "
-            f"| {rate_ci(ppo['loc_rate'], ppo['loc_ci'])} | {ppo['mean_speed']:.2f} m/s"
+            f"| {rate_ci(ppo['loc_rate'], ppo['loc_ci'])} | {timeout_cell(ppo)} "
+            f"| {ppo['mean_speed']:.2f} m/s"
             if ppo
-            else "- | - | -"
+            else "- | - | - | -"
         )
         lines.append(
             f"| {n} | {run.get('status', 'missing')} | {run.get('num_timesteps', '-')} "

@@ -75,7 +75,7 @@ def resolve(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _resolve(args: argparse.Namespace) -> dict[str, Any]:
-    for name in ("timesteps", "n_envs", "checkpoint_freq", "threads"):
+    for name in ("timesteps", "n_envs", "checkpoint_freq", "threads", "log_every"):
         _positive("--" + name.replace("_", "-"), getattr(args, name))
     if args.eval_episodes < 0:
         raise ValueError(f"--eval-episodes must be >= 0, got {args.eval_episodes}")

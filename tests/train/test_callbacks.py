@@ -3,20 +3,21 @@
 from __future__ import annotations
 
 import math
+from collections import deque
 from types import SimpleNamespace
 
 import numpy as np
 from stable_baselines3.common.logger import Logger
 
 from tracked_env.events import LOC_KINDS
-from train.callbacks import TaskStats, episode_mean_speed
+from train.callbacks import TaskStats, episode_mean_speed, line_interval
 
 
-def _info(done_kind=None, success=False, progress=30.0, t=10.0, term=-1.0, end=True):
+def _info(done_kind=None, success=False, progress=30.0, t=10.0, term=-1.0, end=True, r=0.0):
     info = {"progress": progress, "sim_time": t, "reward_progress": term, "is_success": success}
     info["loss_of_control"] = done_kind
     if end:
-        info["episode"] = {"r": 0.0, "l": 1}
+        info["episode"] = {"r": r, "l": 1}
     return info
 
 
@@ -32,19 +33,20 @@ def test_rollout_statistics_from_episode_ends():
             _info(success=True, progress=40.0, t=10.0),
             _info("spin_out", progress=10.0, t=5.0),
             _info("rollover", progress=6.0, t=2.0),
-            _info(end=False),
+            _info(progress=12.0, t=60.0),  # stopped by the time limit in control
         ],
-        "dones": np.array([True, True, True, False]),
+        "dones": np.array([True, True, True, True]),
     }
     cb._on_step()
     cb._on_rollout_end()
     v = logger.name_to_value
-    assert v["task/episodes"] == 3
-    assert math.isclose(v["task/success_rate"], 1 / 3)
-    assert math.isclose(v["task/loc_rate"], 2 / 3)
-    assert math.isclose(v["task/loc_spin_out"], 1 / 3) and v["task/loc_road_departure"] == 0
+    assert v["task/episodes"] == 4
+    assert math.isclose(v["task/success_rate"], 1 / 4)
+    assert math.isclose(v["task/loc_rate"], 2 / 4)
+    assert math.isclose(v["task/timeout_rate"], 1 / 4)  # the three sum to 1
+    assert math.isclose(v["task/loc_spin_out"], 1 / 4) and v["task/loc_road_departure"] == 0
     assert all(f"task/loc_{k}" in v for k in LOC_KINDS)
-    assert math.isclose(v["task/mean_speed"], (4.0 + 2.0 + 3.0) / 3)
+    assert math.isclose(v["task/mean_speed"], (4.0 + 2.0 + 3.0 + 0.2) / 4)
     assert math.isclose(v["task/ep_progress"], -2.0)  # two steps of -1 per episode
     # the window restarts: a rollout with no episode ending records nothing new
     logger.name_to_value.clear()
@@ -52,6 +54,27 @@ def test_rollout_statistics_from_episode_ends():
     cb._on_step()
     cb._on_rollout_end()
     assert "task/episodes" not in logger.name_to_value
+
+
+def test_a_line_every_n_rollouts_over_their_episodes():
+    lines = []
+    cb = TaskStats(line_every=2, total=4000, write=lines.append)
+    cb.model = SimpleNamespace(logger=Logger(None, []), ep_success_buffer=deque([1.0]))
+    ends = [
+        [_info(success=True, r=10.0), _info("spin_out", r=-20.0)],
+        [_info(progress=6.0, t=60.0, r=4.0), _info(end=False)],
+    ]
+    for k, infos in enumerate(ends):
+        cb.num_timesteps = 1000 * (k + 1)
+        cb.locals = {"infos": infos, "dones": np.array(["episode" in i for i in infos])}
+        cb._on_step()
+        cb._on_rollout_end()
+    assert not cb.model.ep_success_buffer  # SB3's second success rate is not logged
+    assert lines == [
+        "2,000/4,000 steps, 3 episodes: success 0.333, loss of control 0.333, "
+        "time-out 0.333, 2.03 m/s, return -2.0"
+    ]
+    assert line_interval(123) == 12 and line_interval(3) == 1  # about ten lines a run
 
 
 def test_mean_speed_prefers_the_tasks_own():

@@ -34,10 +34,17 @@ def test_short_run_writes_everything_and_prints_the_table(
     code = _run(out, small_config, "--timesteps", str(3 * ROLLOUT - 100), "--eval-episodes", "4")
     assert code == 0
     text = capsys.readouterr().out
-    # the SB3 logger shows the task's statistics per rollout
-    assert "task/" in text and "success_rate" in text and "loc_rate" in text
-    # the closing table: both drivers, their rates
+    # by default no SB3 table: a short line per rollout here (3 rollouts: about 10 lines
+    # a run is at least one a rollout), then the closing table
+    assert "task/" not in text and "rollout/" not in text
+    lines = [line for line in text.splitlines() if " steps, " in line and "episodes:" in line]
+    assert [line.split(" ")[0] for line in lines] == [
+        f"{k * ROLLOUT:,}/{3 * ROLLOUT:,}" for k in (1, 2, 3)
+    ]
+    assert all("success" in line and "time-out" in line for line in lines)
+    # the closing table: both drivers, their rates, and the time-outs that close the sum
     assert "| ppo |" in text and "| path |" in text and "loss-of-control rate" in text
+    assert "| time-out rate |" in text
     for name in ("model.zip", "vecnormalize.pkl", "config.yml"):
         assert (out / name).is_file(), name
     cfg = read_yaml(out / "config.yml")
@@ -58,6 +65,36 @@ def test_short_run_writes_everything_and_prints_the_table(
     model = PPO.load(out / "model.zip", env=venv, device="cpu")
     action, _ = model.predict(venv.reset(), deterministic=True)
     assert action.shape == (2, 2)
+
+
+def test_verbose_1_gives_sb3_tables_with_one_success_rate(tmp_path, small_config, capsys):
+    """SB3's per-rollout tables, with the task's statistics; SB3's own success rate (over
+    the last 100 episodes, another window) is dropped so that only one stands there."""
+    argv = ["--timesteps", str(2 * ROLLOUT), "--eval-episodes", "0", "--verbose", "1"]
+    assert _run(tmp_path / "run", small_config, *argv) == 0
+    text = capsys.readouterr().out
+    # SB3's table: a "| group/ |" row, then "|    key | value |" rows
+    keys, group = [], None
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if line.startswith("| ") and cells[0].endswith("/"):
+            group = cells[0]
+        elif line.startswith("|    ") and group:
+            keys.append(group + cells[0])
+    assert keys.count("task/success_rate") == 2  # one table per rollout
+    assert "task/timeout_rate" in keys and "rollout/ep_rew_mean" in keys
+    assert "rollout/success_rate" not in keys
+    assert " steps, " not in text  # no short lines beside the tables
+
+
+def test_log_every_sets_the_lines(tmp_path, small_config, capsys):
+    argv = ["--timesteps", str(4 * ROLLOUT), "--eval-episodes", "0", "--log-every", "2"]
+    assert _run(tmp_path / "run", small_config, *argv) == 0
+    starts = [line.split(" ")[0] for line in capsys.readouterr().out.splitlines()]
+    assert [s for s in starts if s.endswith(f"/{4 * ROLLOUT:,}")] == [
+        f"{2 * ROLLOUT:,}/{4 * ROLLOUT:,}",
+        f"{4 * ROLLOUT:,}/{4 * ROLLOUT:,}",
+    ]
 
 
 def test_config_yml_repeats_the_hyperparameters(tmp_path, small_config):
@@ -83,6 +120,7 @@ def test_config_yml_repeats_the_hyperparameters(tmp_path, small_config):
         (["--env-kwargs", "corner_radius"], "'corner_radius' is not key=value"),
         (["--timesteps", "-5"], "--timesteps must be a positive integer, got -5"),
         (["--n-envs", "0"], "--n-envs must be a positive integer"),
+        (["--log-every", "0"], "--log-every must be a positive integer"),
         (["--resume", "{tmp}/nowhere"], "nowhere"),
         (["--seeds", "0,x"], "--seeds '0,x': give integers separated by commas"),
         (["--seeds", "1,1"], "a seed is repeated"),
