@@ -1,6 +1,11 @@
 """``python -m train.curve DIR``: the training curve of a run as ``DIR/curve.png``, from
 its Monitor CSVs (``train_<start>.monitor.csv``): episode return, success and
-loss-of-control rates (rolling over 2,000 episodes) against training steps.
+loss-of-control rates (rolling means) against training steps. ``python -m train.ppo``
+writes it at the end of every run.
+
+The window follows the run's length (:func:`window_for`: a twentieth of its episodes,
+50 to 2,000), and the curve starts where the first window is full, so a short run is
+not drawn as a ramp from the mean of its first, untrained episodes.
 
 These are the *stochastic* training episodes; the deterministic policy that
 ``agents.evaluate`` drives can differ either way (the README gives both for the
@@ -16,18 +21,33 @@ from pathlib import Path
 
 import numpy as np
 
-WINDOW = 2000  # episodes in the rolling means
+#: episodes in the rolling means: a twentieth of the run, within these bounds
+WINDOW_SHARE, WINDOW_MIN, WINDOW_MAX = 1 / 20, 50, 2000
+
+
+def window_for(episodes: int) -> int:
+    """Episodes in the rolling means of a run of ``episodes`` episodes: a twentieth of
+    them (a resolution of 5% of the run), at least 50 (a rate's standard error at most
+    0.071) and at most 2,000, never more than the run has."""
+    share = round(episodes * WINDOW_SHARE)
+    return max(1, min(episodes, max(WINDOW_MIN, min(WINDOW_MAX, share))))
+
+
+def _segment_start(path: Path) -> int:
+    return int(path.stem.split("_")[1].split(".")[0])
 
 
 def read_monitor(run: Path) -> dict[str, np.ndarray]:
-    """Every episode of every segment, in order: return, length (steps), success, loss."""
-    files = sorted(
-        run.glob("train_*.monitor.csv"), key=lambda p: int(p.stem.split("_")[1].split(".")[0])
-    )
+    """Every episode of every segment, in order: return, length (steps), success, loss,
+    and ``step``: the training step it ended at, approximately (its segment's first
+    step, from the file name, plus the steps of the segment's episodes ended so far:
+    the episodes still running in the batch are not counted)."""
+    files = sorted(run.glob("train_*.monitor.csv"), key=_segment_start)
     if not files:
         raise FileNotFoundError(f"no train_*.monitor.csv in {run}")
-    r, steps, succ, loss = [], [], [], []
+    r, steps, succ, loss, at = [], [], [], [], []
     for f in files:
+        done = _segment_start(f)
         with f.open() as fh:
             next(fh)  # the JSON header line
             for row in csv.DictReader(fh):
@@ -35,11 +55,14 @@ def read_monitor(run: Path) -> dict[str, np.ndarray]:
                 steps.append(int(row["l"]))
                 succ.append(row["is_success"] == "True")
                 loss.append(row["loss_of_control"] not in ("", "None"))
+                done += steps[-1]
+                at.append(done)
     return {
         "r": np.array(r),
-        "l": np.array(steps),
-        "success": np.array(succ),
-        "loss": np.array(loss),
+        "l": np.array(steps, dtype=int),
+        "success": np.array(succ, dtype=bool),
+        "loss": np.array(loss, dtype=bool),
+        "step": np.array(at, dtype=int),
     }
 
 
@@ -49,26 +72,36 @@ def rolling(x: np.ndarray, n: int) -> np.ndarray:
     return (c[1:] - c[np.arange(1, x.size + 1) - k]) / k
 
 
-def plot(run: Path) -> Path:
+def plot(run: Path, window: int | None = None) -> Path:
+    """Draw ``run/curve.png``, rolling over ``window`` episodes (default
+    :func:`window_for` the run's episodes); returns its path."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     m = read_monitor(run)
-    steps = np.cumsum(m["l"])  # approximate: episodes end in parallel over the batch
+    n = m["r"].size
+    if n == 0:
+        raise FileNotFoundError(f"no episode ended in the monitor files of {run}")
+    window = min(window or window_for(n), n)
+    full = slice(window - 1, None)  # from the first full window on
+    steps = m["step"][full]
     fig, (a, b) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
-    a.plot(steps, rolling(m["r"], WINDOW), color="tab:blue")
+    style = {"marker": "o"} if steps.size == 1 else {}
+    a.plot(steps, rolling(m["r"], window)[full], color="tab:blue", **style)
     a.set_ylabel("episode return")
     a.grid(alpha=0.3)
-    b.plot(steps, 100 * rolling(m["success"], WINDOW), label="success", color="tab:green")
-    b.plot(steps, 100 * rolling(m["loss"], WINDOW), label="loss of control", color="tab:red")
+    b.plot(steps, 100 * rolling(m["success"], window)[full], label="success",
+           color="tab:green", **style)  # fmt: skip
+    b.plot(steps, 100 * rolling(m["loss"], window)[full], label="loss of control",
+           color="tab:red", **style)  # fmt: skip
     b.set_ylabel("% of episodes")
-    b.set_xlabel("training steps (episode steps summed)")
+    b.set_xlabel("training steps")
     b.set_ylim(0, 100)
     b.grid(alpha=0.3)
     b.legend()
-    a.set_title(f"{run.name}: stochastic training episodes, rolling over {WINDOW}")
+    a.set_title(f"{run.name}: stochastic training episodes ({n:,}), rolling over {window:,}")
     fig.tight_layout()
     out = run / "curve.png"
     fig.savefig(out, dpi=100)
@@ -79,9 +112,14 @@ def plot(run: Path) -> Path:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m train.curve", description=__doc__.split("\n\n")[0])
     p.add_argument("run", type=Path, metavar="RUN_DIR", help="a python -m train.ppo --out DIR")
+    p.add_argument(
+        "--window", type=int, help="episodes in the rolling means (default: from the run's length)"
+    )
     args = p.parse_args(argv)
+    if args.window is not None and args.window < 1:
+        p.error(f"--window must be a positive integer, got {args.window}")
     try:
-        print(f"wrote {plot(args.run)}")
+        print(f"wrote {plot(args.run, args.window)}")
     except FileNotFoundError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -12,7 +12,9 @@ keyed by env id; see :mod:`train.config_io`), the env from
   ``agents.load_driver("ppo:DIR", env)`` reads;
 - ``checkpoints/`` (periodic, with the normalisation statistics), ``tb/``
   (TensorBoard), ``train_<step>.monitor.csv`` (one per run segment;
-  ``stable_baselines3.common.monitor.load_results(DIR)`` joins them).
+  ``stable_baselines3.common.monitor.load_results(DIR)`` joins them);
+- ``curve.png``: the training curve of every segment so far (:mod:`train.curve`),
+  drawn when the run ends, finished or interrupted.
 
 The planned timesteps are rounded up to whole rollouts (``n_steps * n_envs``), so the
 linear schedules end at exactly 0. Ctrl-C or SIGTERM saves everything and exits with
@@ -280,6 +282,16 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
     return model, interrupted
 
 
+def draw_curve(out: Path) -> None:
+    """``out/curve.png`` from the run's Monitor CSVs (a notice if no episode ended)."""
+    from .curve import plot
+
+    try:
+        print(f"training curve: {plot(out)}")
+    except FileNotFoundError as e:
+        print(f"note: no training curve ({e})")
+
+
 def evaluate(s: dict[str, Any], episodes: int, seed: int) -> str | None:
     """The table of the trained model beside the env's classical driver, or None (with a
     notice) when the ``agents`` package is missing."""
@@ -327,6 +339,7 @@ def run_one(args: argparse.Namespace, command: str | None = None, stop=None) -> 
     run = s["run"]
     print(f"{run['num_timesteps']} steps in {run['train_wall_time_s']:.1f} s of training "
           f"({run['steps_per_s']:.0f} steps/s); saved to {s['out']}")  # fmt: skip
+    draw_curve(s["out"])
     if interrupted:
         print(f"resume with: python -m train.ppo --resume {s['out']}")
         return interrupted

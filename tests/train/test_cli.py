@@ -45,8 +45,9 @@ def test_short_run_writes_everything_and_prints_the_table(
     # the closing table: both drivers, their rates, and the time-outs that close the sum
     assert "| ppo |" in text and "| path |" in text and "loss-of-control rate" in text
     assert "| time-out rate |" in text
-    for name in ("model.zip", "vecnormalize.pkl", "config.yml"):
+    for name in ("model.zip", "vecnormalize.pkl", "config.yml", "curve.png"):
         assert (out / name).is_file(), name
+    assert f"training curve: {out / 'curve.png'}" in text
     cfg = read_yaml(out / "config.yml")
     assert cfg["env_id"] == ENV and cfg["n_envs"] == N_ENVS and cfg["seed"] == 0
     assert cfg["timesteps"] == 3 * ROLLOUT  # rounded up to whole rollouts

@@ -20,10 +20,48 @@ def test_segments_are_joined_in_step_order_and_drawn(tmp_path):
     _monitor(tmp_path / "train_0.monitor.csv", [(-1.0, 10, False, "spin_out"), (2.0, 20, True, "")])
     m = curve.read_monitor(tmp_path)
     assert m["r"].tolist() == [-1.0, 2.0, 5.0]
+    # each segment's steps from its first step (the file name) on
+    assert m["step"].tolist() == [10, 30, 1030]
     assert m["success"].tolist() == [False, True, True]
     assert m["loss"].tolist() == [True, False, False]
     assert curve.main([str(tmp_path)]) == 0
     assert (tmp_path / "curve.png").stat().st_size > 1000
+
+
+def test_the_window_follows_the_runs_length():
+    # a twentieth of the run: a 1M-step quickstart's ~7,000 episodes roll over 350, not
+    # 2,000 (which made its curve a ramp: the mean over nearly all of it)
+    assert curve.window_for(7000) == 350
+    assert curve.window_for(100_000) == curve.WINDOW_MAX == 2000
+    assert curve.window_for(400) == curve.WINDOW_MIN == 50
+    assert curve.window_for(30) == 30  # never more than the run has
+    assert curve.window_for(1) == 1
+
+
+def test_the_curve_starts_at_the_first_full_window(tmp_path, monkeypatch):
+    """A short run whose success steps from 0 to 1 halfway: the curve rolls over the
+    window chosen from its length and is drawn from the first full window on."""
+    rows = [(0.0, 100, k >= 500, "None" if k >= 500 else "spin_out") for k in range(1000)]
+    _monitor(tmp_path / "train_0.monitor.csv", rows)
+    drawn = []
+    import matplotlib.axes
+
+    original = matplotlib.axes.Axes.plot
+
+    def record(self, x, y, *args, **kwargs):
+        drawn.append((np.asarray(x), np.asarray(y), kwargs.get("label")))
+        return original(self, x, y, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.axes.Axes, "plot", record)
+    curve.plot(tmp_path)
+    x, success = next((x, y) for x, y, label in drawn if label == "success")
+    window = curve.window_for(1000)
+    assert window == 50
+    assert x[0] == 100 * window and x.size == 1000 - window + 1
+    assert success[0] == 0.0 and success[-1] == 100.0  # no partial window at the start
+    # the step lies within one window of the change: 5% of the run, not a ramp over it
+    rising = x[(success > 0) & (success < 100)]
+    assert rising.min() > 100 * 500 and rising.max() < 100 * (500 + window)
 
 
 def test_rolling_mean_over_the_last_n():
@@ -34,3 +72,6 @@ def test_rolling_mean_over_the_last_n():
 def test_a_directory_without_monitor_files_is_named(tmp_path, capsys):
     assert curve.main([str(tmp_path)]) == 2
     assert "no train_*.monitor.csv" in capsys.readouterr().err
+    _monitor(tmp_path / "train_0.monitor.csv", [])
+    assert curve.main([str(tmp_path)]) == 2
+    assert "no episode ended" in capsys.readouterr().err
