@@ -20,8 +20,12 @@ The planned timesteps are rounded up to whole rollouts (``n_steps * n_envs``), s
 linear schedules end at exactly 0. Ctrl-C or SIGTERM saves everything and exits with
 status 130 or 143; ``--resume DIR`` continues towards the planned timesteps (or a larger
 ``--timesteps``) with the same schedule: progress is counted from the planned total,
-never restarted. The run ends by evaluating the deterministic policy and the classical
-driver for the env on the same seeded episodes.
+never restarted. A run stopped mid-rollout counts only its whole rollouts (nothing was
+trained on the one being collected), so a resumed run ends on its plan. ``config.yml``
+keeps the command that made the run (``run.command``) and adds each ``--resume``
+(``run.resumed_with``); the final evaluation's episodes and seed (``eval_plan``) are
+the run's own unless given again. The run ends by evaluating the deterministic policy
+and the classical driver for the env on the same seeded episodes.
 
 Threads: ``--threads`` (default 1) sets torch's and numba's. SB3's PPO alternates
 between the rollout (numba kernel) and the update (torch), so either could use both
@@ -49,16 +53,18 @@ from .report import CLASSICAL, table
 from .settings import (
     CONFIG,
     DEFAULT_ENV,
+    DEFAULT_EVAL_EPISODES,
+    DEFAULT_EVAL_SEED,
     MODEL,
     VECNORM,
     UsageError,
     config_record,
     resolve,
+    trained_steps,
     vecnormalize_for,
     versions,
 )
 
-DEFAULT_EVAL_SEED = 1_000_003  # far from the training seeds (seed + env index)
 INTERRUPTED = 128 + signal.SIGINT  # exit status after Ctrl-C (SIGTERM: 128 + 15), as a shell
 
 
@@ -86,8 +92,14 @@ def build_parser() -> argparse.ArgumentParser:
         "--env-kwargs", nargs="+", metavar="K=V", default=None,
         help="env kwargs, values read as YAML (e.g. corner_radius=40 initial_speed=[3,5])",
     )  # fmt: skip
-    p.add_argument("--eval-episodes", type=int, default=200, help="final evaluation (0: none)")
-    p.add_argument("--eval-seed", type=int, default=DEFAULT_EVAL_SEED, help="its first seed")
+    p.add_argument(
+        "--eval-episodes", type=int,
+        help=f"final evaluation (0: none; default {DEFAULT_EVAL_EPISODES}, on --resume the run's)",
+    )  # fmt: skip
+    p.add_argument(
+        "--eval-seed", type=int,
+        help=f"its first seed (default {DEFAULT_EVAL_SEED}, on --resume the run's)",
+    )  # fmt: skip
     p.add_argument(
         "--checkpoint-freq", type=int, default=200_000, help="env steps between checkpoints"
     )
@@ -201,6 +213,7 @@ def make_model(s: dict[str, Any], venv, verbose: int):
         s["model_path"], env=venv, device="cpu", custom_objects=custom,
         verbose=verbose, tensorboard_log=tb,
     )  # fmt: skip
+    model.num_timesteps = s["start"]  # whole rollouts (settings.trained_steps)
     model.set_random_seed(s["seed"] + model.num_timesteps)
     return model
 
@@ -243,8 +256,11 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
     previous = signal.signal(signal.SIGTERM, _raise_on_sigterm)
     s["run"].update(status="running", started_utc=dt.datetime.now(dt.timezone.utc).isoformat())
     s["run"]["versions"] = versions()
-    here = shlex.join(["python", "-m", "train.ppo", *sys.argv[1:]])
-    s["run"]["command"] = s.get("command") or here
+    here = s.get("command") or command_line(sys.argv[1:])
+    if s["resume"]:  # the command that made the run stays; each resumption is added
+        s["run"]["resumed_with"] = [*s["run"].get("resumed_with", []), here]
+    else:
+        s["run"]["command"] = here
     config_io.write_yaml(out / CONFIG, config_record(s))
     interrupted = 0
     t0 = time.perf_counter()
@@ -265,6 +281,9 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
     except KeyboardInterrupt as e:
         signum = e.args[0] if e.args and isinstance(e.args[0], int) else signal.SIGINT
         interrupted = 128 + signum
+        # the rollout being collected is lost (nothing was trained on it)
+        rollout = s["hyperparams"]["n_steps"] * s["n_envs"]
+        model.num_timesteps = max(trained_steps(model.num_timesteps, rollout), start)
         print(f"\ninterrupted at {model.num_timesteps} steps: saving to {out}", file=sys.stderr)
     finally:
         wall = time.perf_counter() - t0
@@ -320,7 +339,12 @@ def main(argv: list[str] | None = None) -> int:
         return run_seeds(args, sys.argv[1:] if argv is None else list(argv))
     if args.backend != "serial" or args.address:
         raise UsageError("--backend ray and --address train several seeds: give --seeds")
-    return run_one(args)
+    return run_one(args, command_line(sys.argv[1:] if argv is None else list(argv)))
+
+
+def command_line(argv: list[str]) -> str:
+    """The command ``config.yml`` records: ``python -m train.ppo`` with ``argv``."""
+    return shlex.join(["python", "-m", "train.ppo", *argv])
 
 
 def run_one(args: argparse.Namespace, command: str | None = None, stop=None) -> int:
@@ -343,8 +367,8 @@ def run_one(args: argparse.Namespace, command: str | None = None, stop=None) -> 
     if interrupted:
         print(f"resume with: python -m train.ppo --resume {s['out']}")
         return interrupted
-    if args.eval_episodes:
-        text = evaluate(s, args.eval_episodes, args.eval_seed)
+    if s["eval_plan"]["episodes"]:
+        text = evaluate(s, s["eval_plan"]["episodes"], s["eval_plan"]["seed"])
         if text:
             print(text)
     return 0

@@ -2,9 +2,11 @@
 
 :func:`resolve` turns ``python -m train.ppo``'s arguments (with ``DIR/config.yml`` on
 ``--resume``) into one dict: env id and kwargs, seed, n_envs, the zoo-format
-hyperparameters, the planned timesteps (rounded up to whole rollouts) and the run's
-record so far. Every bad value raises :class:`UsageError` naming it, before an env is
-stepped or a file written. :func:`config_record` is what ``config.yml`` holds.
+hyperparameters, the planned timesteps (rounded up to whole rollouts), the final
+evaluation planned (``eval_plan``: episodes and first seed; a resumed run keeps its
+own unless given again) and the run's record so far. Every bad value raises
+:class:`UsageError` naming it, before an env is stepped or a file written.
+:func:`config_record` is what ``config.yml`` holds.
 """
 
 from __future__ import annotations
@@ -23,6 +25,8 @@ from . import config_io
 
 DEFAULT_CONFIG = Path(__file__).with_name("hyperparams") / "ppo.yml"
 DEFAULT_ENV = "CVRT-Corner-v0"
+DEFAULT_EVAL_EPISODES = 200
+DEFAULT_EVAL_SEED = 1_000_003  # far from the training seeds (seed + env index)
 PACKAGES = ("numpy", "numba", "gymnasium", "stable-baselines3", "torch", "tracked-env")
 # the run directory's files, named where the ppo: driver reads them
 CONFIG, MODEL, VECNORM = CONFIG_FILE, MODEL_FILE, NORMALISATION_FILE
@@ -66,6 +70,7 @@ def resolve(args: argparse.Namespace) -> dict[str, Any]:
         raise UsageError(str(e)) from e
     rollout = s["hyperparams"]["n_steps"] * s["n_envs"]
     s["timesteps"] = planned_total(s["timesteps_requested"], rollout)
+    s["start"] = trained_steps(s["start"], rollout)
     if s["resume"] and s["timesteps"] <= s["start"]:
         raise UsageError(
             f"--resume {s['out']}: the run is at {s['start']} steps, at or past its "
@@ -77,11 +82,28 @@ def resolve(args: argparse.Namespace) -> dict[str, Any]:
 def _resolve(args: argparse.Namespace) -> dict[str, Any]:
     for name in ("timesteps", "n_envs", "checkpoint_freq", "threads", "log_every"):
         _positive("--" + name.replace("_", "-"), getattr(args, name))
-    if args.eval_episodes < 0:
+    if args.eval_episodes is not None and args.eval_episodes < 0:
         raise ValueError(f"--eval-episodes must be >= 0, got {args.eval_episodes}")
     env_kwargs = config_io.parse_env_kwargs(args.env_kwargs)
     if args.resume is not None:
-        return _resolve_resume(args, env_kwargs)
+        s = _resolve_resume(args, env_kwargs)
+        saved = s.pop("saved_eval_plan")
+    else:
+        s = _resolve_new(args, env_kwargs)
+        saved = {}
+    # the final evaluation asked for: given now, else the run's own (on resume), else the default
+    s["eval_plan"] = {
+        "episodes": _first(args.eval_episodes, saved.get("episodes"), DEFAULT_EVAL_EPISODES),
+        "seed": _first(args.eval_seed, saved.get("seed"), DEFAULT_EVAL_SEED),
+    }
+    return s
+
+
+def _first(*values):
+    return next(v for v in values if v is not None)
+
+
+def _resolve_new(args: argparse.Namespace, env_kwargs: dict) -> dict[str, Any]:
     env_id = args.env or DEFAULT_ENV
     _check_env_id(env_id)
     hp = config_io.load_hyperparams(args.config or DEFAULT_CONFIG, env_id)
@@ -127,6 +149,7 @@ def _resolve_resume(args: argparse.Namespace, env_kwargs: dict) -> dict[str, Any
         "seed": saved["seed"], "n_envs": saved["n_envs"], "timesteps_requested": int(timesteps),
         "hyperparams": hp, "out": d, "resume": True, "run": dict(saved.get("run") or {}),
         "model_path": model_path, "start": start,
+        "saved_eval_plan": dict(saved.get("eval_plan") or {}),
     }  # fmt: skip
 
 
@@ -156,6 +179,14 @@ def planned_total(timesteps: int, rollout: int) -> int:
     return math.ceil(timesteps / rollout) * rollout
 
 
+def trained_steps(num_timesteps: int, rollout: int) -> int:
+    """The steps of the whole rollouts in ``num_timesteps``: a run stopped mid-rollout
+    (Ctrl-C, a checkpoint between two updates) has trained on no step of the rollout it
+    was collecting, so it resumes from that rollout's start, and a resumed run still
+    ends on its plan (and its progress bar on its total)."""
+    return num_timesteps // rollout * rollout
+
+
 def versions() -> dict[str, str]:
     out = {"python": platform.python_version()}
     for name in PACKAGES:
@@ -174,5 +205,5 @@ def config_record(s: dict[str, Any]) -> dict[str, Any]:
         "env_id": s["env_id"], "env_kwargs": s["env_kwargs"], "seed": s["seed"],
         "n_envs": s["n_envs"], "timesteps": s["timesteps"],
         "timesteps_requested": s["timesteps_requested"], "hyperparams": hp,
-        "eval": s.get("eval"), "run": s["run"],
+        "eval_plan": s["eval_plan"], "eval": s.get("eval"), "run": s["run"],
     }  # fmt: skip

@@ -8,6 +8,7 @@ make the straight run's updates at the straight run's learning rates.
 
 from __future__ import annotations
 
+import shlex
 import signal
 import subprocess
 import sys
@@ -18,9 +19,9 @@ from stable_baselines3 import PPO
 
 from train.config_io import read_yaml
 from train.ppo import INTERRUPTED, main
-from train.settings import UsageError
+from train.settings import DEFAULT_EVAL_SEED, UsageError
 
-from .conftest import ROLLOUT
+from .conftest import N_ENVS, ROLLOUT
 
 
 class Updates(list):
@@ -146,3 +147,91 @@ def test_sigterm_saves_and_exits_143(tmp_path, small_config):
     cfg = read_yaml(out / "config.yml")
     assert cfg["run"]["status"] == "interrupted" and cfg["run"]["num_timesteps"] > 0
     assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
+
+
+def test_resume_keeps_the_runs_command_and_its_evaluation(tmp_path, small_config, updates,
+                                                          agents_available):  # fmt: skip
+    """The newcomer's run: ``--timesteps N --eval-episodes 50``, interrupted, then
+    ``--resume DIR``: config.yml keeps the first command, adds the second, and the
+    resumed run evaluates the episodes the first asked for (not the default 200)."""
+    out = tmp_path / "run"
+    first = ["--config", str(small_config), "--out", str(out), "--timesteps", str(4 * ROLLOUT),
+             "--no-progress-bar", "--eval-episodes", "3", "--verbose", "0"]  # fmt: skip
+    updates.stop_at = 2 * ROLLOUT
+    assert main(first) == INTERRUPTED
+    cfg = read_yaml(out / "config.yml")
+    assert cfg["run"]["command"] == shlex.join(["python", "-m", "train.ppo", *first])
+    assert cfg["eval_plan"] == {"episodes": 3, "seed": DEFAULT_EVAL_SEED} and cfg["eval"] is None
+    updates.stop_at = None
+    again = ["--resume", str(out), "--no-progress-bar"]
+    assert main(again) == 0
+    cfg = read_yaml(out / "config.yml")
+    assert cfg["run"]["command"] == shlex.join(["python", "-m", "train.ppo", *first])
+    assert cfg["run"]["resumed_with"] == [shlex.join(["python", "-m", "train.ppo", *again])]
+    assert cfg["eval"]["episodes"] == 3 and cfg["eval_plan"]["episodes"] == 3
+    # given again, a new evaluation plan is used and recorded
+    more = ["--resume", str(out), "--timesteps", str(5 * ROLLOUT), "--eval-episodes", "0",
+            "--no-progress-bar"]  # fmt: skip
+    assert main(more) == 0
+    cfg = read_yaml(out / "config.yml")
+    assert cfg["eval_plan"]["episodes"] == 0 and len(cfg["run"]["resumed_with"]) == 2
+
+
+class _Bar:
+    """Stands in for the rich progress bar SB3 draws: its total and its count."""
+
+    made: list[_Bar] = []
+
+    def __init__(self, total):
+        self.total, self.n = total, 0
+        _Bar.made.append(self)
+
+    def update(self, n):
+        self.n += n
+
+    def refresh(self):
+        pass
+
+    def close(self):
+        pass
+
+
+def test_stopped_mid_rollout_resumes_from_its_start_and_ends_on_plan(
+    tmp_path, small_config, updates, monkeypatch
+):
+    """A checkpoint (or a Ctrl-C) between two updates holds the weights of the last
+    update: the resumed run starts at that rollout, ends on the plan, and its progress
+    bar's count meets its total (the newcomer's bar ended at 335,872 / 331,520)."""
+    import stable_baselines3.common.callbacks as sb3_callbacks
+
+    from train.callbacks import TaskStats
+
+    out = tmp_path / "run"
+    mid = ROLLOUT + 9 * N_ENVS  # a step of the second rollout
+    original = TaskStats._on_step
+
+    def ctrl_c_mid_rollout(self):
+        if self.model.num_timesteps == 2 * ROLLOUT + 9 * N_ENVS:
+            raise KeyboardInterrupt
+        return original(self)
+
+    monkeypatch.setattr(TaskStats, "_on_step", ctrl_c_mid_rollout)
+    argv = ["--config", str(small_config), "--out", str(out), "--timesteps", str(4 * ROLLOUT)]
+    assert _run(*argv, "--checkpoint-freq", str(mid)) == INTERRUPTED
+    cfg = read_yaml(out / "config.yml")
+    assert cfg["run"]["num_timesteps"] == 2 * ROLLOUT  # the third rollout was not trained
+    assert PPO.load(out / "model.zip").num_timesteps == 2 * ROLLOUT
+    # killed without warning: only the checkpoint taken mid-rollout (at `mid`) is left
+    (out / "model.zip").unlink()
+    assert (out / "checkpoints" / f"model_{mid}_steps.zip").is_file()
+    monkeypatch.setattr(TaskStats, "_on_step", original)
+    monkeypatch.setattr(sb3_callbacks, "tqdm", _Bar)
+    _Bar.made.clear()
+    updates.clear()
+    assert main(["--resume", str(out), "--eval-episodes", "0", "--verbose", "0"]) == 0
+    assert [s for s, _ in updates] == [2 * ROLLOUT, 3 * ROLLOUT, 4 * ROLLOUT]
+    (bar,) = _Bar.made
+    assert bar.total == bar.n == 3 * ROLLOUT
+    cfg = read_yaml(out / "config.yml")
+    assert cfg["run"]["num_timesteps"] == 4 * ROLLOUT
+    assert cfg["run"]["segments"][-1][:2] == [ROLLOUT, 4 * ROLLOUT]
