@@ -2,7 +2,8 @@
 deterministic) -> (action, state)``, on one observation or a batch ``(N, D)``.
 
 ``load_driver(spec, env)`` takes the spec grammar every CLI shares (``path``,
-``path:assumed_friction=0.3,margin=0.8``, ``gear``, ``random``, ``ppo:PATH``).
+``path:assumed_friction=0.3,margin=0.8``, ``gear``, ``random``, ``ppo:PATH``, and
+``ppo:corner`` / ``ppo:gear`` for the shipped models).
 """
 
 from __future__ import annotations

@@ -1,7 +1,8 @@
-"""The driver spec grammar every CLI shares: ``NAME[:key=value,...]`` or ``ppo:PATH``.
+"""The driver spec grammar every CLI shares: ``NAME[:key=value,...]``, ``ppo:PATH`` or
+``ppo:MODEL`` (a shipped model: ``ppo:corner``, ``ppo:gear``; see :mod:`agents.ppo`).
 
 Examples: ``path``, ``path:assumed_friction=0.3,margin=0.8``, ``gear``, ``random``,
-``ppo:agents/pretrained/corner``. Values are parsed as numbers or booleans where they
+``ppo:corner``, ``ppo:runs/quickstart``. Values are parsed as numbers or booleans where they
 look like one, else kept as strings.
 """
 
