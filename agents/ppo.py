@@ -81,11 +81,13 @@ class PPODriver(Driver):
         if norm_path is not None:
             with open(norm_path, "rb") as f:
                 self.normaliser = pickle.load(f)  # a VecNormalize without its venv
-        from .pace_action import WRAPPER
+        from tracked_env.wrappers import PaceAction
 
-        # the pace-residual action map, if the run trained with it
+        from .pace_action import WRAPPERS
+
+        # the pace-relative action map, if the run trained with it
         hp = run_config(zip_path).get("hyperparams") or {}
-        self.offset = WRAPPER if hp.get("env_wrapper") == WRAPPER else None
+        self.pace = PaceAction.of(self.cfg) if hp.get("env_wrapper") in WRAPPERS else None
         want = self.model.observation_space.shape
         if want != (len(self.obs.names),):
             raise ValueError(
@@ -97,11 +99,8 @@ class PPODriver(Driver):
         raw = np.asarray(observation, dtype=np.float32)
         obs = raw if self.normaliser is None else self.normaliser.normalize_obs(raw)
         action, state = self.model.predict(obs, state, episode_start, deterministic)
-        if self.offset is not None:
-            from .pace_action import apply, pace_offset
-
-            offset = pace_offset(raw, self.obs, self.cfg.max_track_speed)
-            action = apply(action, offset if raw.ndim == 2 else offset[0])
+        if self.pace is not None:
+            action = self.pace.env_action(action, raw)
         return action, state
 
     def __repr__(self) -> str:

@@ -151,11 +151,11 @@ def make_env(s: dict[str, Any], start: int):
         s["env_id"], s["n_envs"], seed=s["seed"] + start, monitor=False, **s["env_kwargs"]
     )
     wrapper = s["hyperparams"].get("env_wrapper")
-    if wrapper is not None:  # the policy's action parametrisation (agents.pace_action)
-        from agents.pace_action import WRAPPER, VecPaceResidual
+    if wrapper is not None:  # the policy's action parametrisation (tracked_env.wrappers)
+        from agents.pace_action import WRAPPERS, VecPaceResidual
 
-        if wrapper != WRAPPER:
-            raise ValueError(f"env_wrapper {wrapper!r} is not supported; only {WRAPPER!r}")
+        if wrapper not in WRAPPERS:
+            raise ValueError(f"env_wrapper {wrapper!r} is not supported; only {WRAPPERS}")
         venv = VecPaceResidual(venv)
     venv = VecMonitor(
         venv,

@@ -8,9 +8,9 @@
 # rollouts of one env, minibatches of 64, 10 epochs) spend most of the wall time in
 # the update.
 CVRT-Corner-v0:
-  # the policy's belt speeds are relative to the demanded pace (agents.pace_action):
+  # the policy's belt speeds are relative to the demanded pace (tracked_env.wrappers):
   # an untrained policy drives straight at the pace instead of braking to a stop
-  env_wrapper: agents.pace_action.PaceResidual
+  env_wrapper: tracked_env.wrappers.PaceRelativeAction
   n_envs: 64
   n_timesteps: !!float 2e6
   policy: MlpPolicy
