@@ -46,8 +46,9 @@ SCHEDULES = ("learning_rate", "clip_range")
 class Linear:
     """The zoo's linear schedule: ``initial`` at progress remaining 1, 0 at 0.
 
-    Clamped at 0: a run stopped mid-rollout and resumed can overshoot its planned
-    timesteps by part of a rollout, and a negative learning rate must never follow.
+    Clamped at 0, a guard: a negative learning rate must never follow a run that
+    overshoots its plan (a resumed run no longer does: it restarts at a whole rollout,
+    ``train.settings.trained_steps``).
     """
 
     def __init__(self, initial: float):
