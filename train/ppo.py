@@ -12,14 +12,20 @@ keyed by env id; see :mod:`train.config_io`), the env from
   ``agents.load_driver("ppo:DIR", env)`` reads;
 - ``checkpoints/`` (periodic, with the normalisation statistics), ``tb/``
   (TensorBoard), ``train_<step>.monitor.csv`` (one per run segment;
-  ``stable_baselines3.common.monitor.load_results(DIR)`` joins them).
+  ``stable_baselines3.common.monitor.load_results(DIR)`` joins them);
+- ``curve.png``: the training curve of every segment so far (:mod:`train.curve`),
+  drawn when the run ends, finished or interrupted.
 
 The planned timesteps are rounded up to whole rollouts (``n_steps * n_envs``), so the
 linear schedules end at exactly 0. Ctrl-C or SIGTERM saves everything and exits with
 status 130 or 143; ``--resume DIR`` continues towards the planned timesteps (or a larger
 ``--timesteps``) with the same schedule: progress is counted from the planned total,
-never restarted. The run ends by evaluating the deterministic policy and the classical
-driver for the env on the same seeded episodes.
+never restarted. A run stopped mid-rollout counts only its whole rollouts (nothing was
+trained on the one being collected), so a resumed run ends on its plan. ``config.yml``
+keeps the command that made the run (``run.command``) and adds each ``--resume``
+(``run.resumed_with``); the final evaluation's episodes and seed (``eval_plan``) are
+the run's own unless given again. The run ends by evaluating the deterministic policy
+and the classical driver for the env on the same seeded episodes.
 
 Threads: ``--threads`` (default 1) sets torch's and numba's. SB3's PPO alternates
 between the rollout (numba kernel) and the update (torch), so either could use both
@@ -47,16 +53,18 @@ from .report import CLASSICAL, table
 from .settings import (
     CONFIG,
     DEFAULT_ENV,
+    DEFAULT_EVAL_EPISODES,
+    DEFAULT_EVAL_SEED,
     MODEL,
     VECNORM,
     UsageError,
     config_record,
     resolve,
+    trained_steps,
     vecnormalize_for,
     versions,
 )
 
-DEFAULT_EVAL_SEED = 1_000_003  # far from the training seeds (seed + env index)
 INTERRUPTED = 128 + signal.SIGINT  # exit status after Ctrl-C (SIGTERM: 128 + 15), as a shell
 
 
@@ -85,13 +93,27 @@ def build_parser() -> argparse.ArgumentParser:
         help="env kwargs, values read as YAML (e.g. corner_radius=40 initial_speed=[3,5] "
         "vehicle.hull.cg_height=1.3)",
     )  # fmt: skip
-    p.add_argument("--eval-episodes", type=int, default=200, help="final evaluation (0: none)")
-    p.add_argument("--eval-seed", type=int, default=DEFAULT_EVAL_SEED, help="its first seed")
+    p.add_argument(
+        "--eval-episodes", type=int,
+        help=f"final evaluation (0: none; default {DEFAULT_EVAL_EPISODES}, on --resume the run's)",
+    )  # fmt: skip
+    p.add_argument(
+        "--eval-seed", type=int,
+        help=f"its first seed (default {DEFAULT_EVAL_SEED}, on --resume the run's)",
+    )  # fmt: skip
     p.add_argument(
         "--checkpoint-freq", type=int, default=200_000, help="env steps between checkpoints"
     )
     p.add_argument("--threads", type=int, default=1, help="torch and numba threads (default 1)")
-    p.add_argument("--verbose", type=int, default=1, choices=(0, 1), help="SB3 stdout log")
+    p.add_argument(
+        "--verbose", type=int, default=0, choices=(0, 1),
+        help="0 (default): a progress bar and a short line every few rollouts; 1: SB3's "
+        "table after every rollout",
+    )  # fmt: skip
+    p.add_argument(
+        "--log-every", type=int, metavar="N",
+        help="with --verbose 0: a line every N rollouts (default: about 10 lines a run)",
+    )  # fmt: skip
     p.add_argument("--no-progress-bar", action="store_true", help="hide the progress bar")
     many = p.add_argument_group("several seeds (train.seeds)")
     many.add_argument(
@@ -130,11 +152,11 @@ def make_env(s: dict[str, Any], start: int):
         s["env_id"], s["n_envs"], seed=s["seed"] + start, monitor=False, **s["env_kwargs"]
     )
     wrapper = s["hyperparams"].get("env_wrapper")
-    if wrapper is not None:  # the policy's action parametrisation (agents.pace_action)
-        from agents.pace_action import WRAPPER, VecPaceResidual
+    if wrapper is not None:  # the policy's action parametrisation (tracked_env.wrappers)
+        from agents.pace_action import WRAPPERS, VecPaceResidual
 
-        if wrapper != WRAPPER:
-            raise ValueError(f"env_wrapper {wrapper!r} is not supported; only {WRAPPER!r}")
+        if wrapper not in WRAPPERS:
+            raise ValueError(f"env_wrapper {wrapper!r} is not supported; only {WRAPPERS}")
         venv = VecPaceResidual(venv)
     venv = VecMonitor(
         venv,
@@ -192,6 +214,7 @@ def make_model(s: dict[str, Any], venv, verbose: int):
         s["model_path"], env=venv, device="cpu", custom_objects=custom,
         verbose=verbose, tensorboard_log=tb,
     )  # fmt: skip
+    model.num_timesteps = s["start"]  # whole rollouts (settings.trained_steps)
     model.set_random_seed(s["seed"] + model.num_timesteps)
     return model
 
@@ -217,12 +240,15 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
     Whatever happens, the model, its statistics and ``config.yml`` are saved."""
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
 
-    from .callbacks import StopWhen, TaskStats
+    from .callbacks import StopWhen, TaskStats, line_interval
 
     out: Path = s["out"]
     venv = make_env(s, s["start"])
     model = make_model(s, venv, args.verbose)
     start = model.num_timesteps
+    rollout = s["hyperparams"]["n_steps"] * s["n_envs"]
+    # the short lines stand in for SB3's tables; with --verbose 1 the tables show it all
+    every = None if args.verbose else args.log_every or line_interval(s["timesteps"] // rollout)
     checkpoints = CheckpointCallback(
         save_freq=max(args.checkpoint_freq // s["n_envs"], 1), save_path=str(out / "checkpoints"),
         name_prefix="model", save_vecnormalize=True,
@@ -231,8 +257,11 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
     previous = signal.signal(signal.SIGTERM, _raise_on_sigterm)
     s["run"].update(status="running", started_utc=dt.datetime.now(dt.timezone.utc).isoformat())
     s["run"]["versions"] = versions()
-    here = shlex.join(["python", "-m", "train.ppo", *sys.argv[1:]])
-    s["run"]["command"] = s.get("command") or here
+    here = s.get("command") or command_line(sys.argv[1:])
+    if s["resume"]:  # the command that made the run stays; each resumption is added
+        s["run"]["resumed_with"] = [*s["run"].get("resumed_with", []), here]
+    else:
+        s["run"]["command"] = here
     config_io.write_yaml(out / CONFIG, config_record(s))
     interrupted = 0
     t0 = time.perf_counter()
@@ -240,7 +269,11 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
         model.learn(
             total_timesteps=s["timesteps"] - start,
             callback=CallbackList(
-                [TaskStats(), checkpoints, *([StopWhen(s["stop"])] if s.get("stop") else [])]
+                [
+                    TaskStats(line_every=every, total=s["timesteps"]),
+                    checkpoints,
+                    *([StopWhen(s["stop"])] if s.get("stop") else []),
+                ]
             ),
             reset_num_timesteps=False,  # the count and the schedule continue on resume
             tb_log_name="PPO",
@@ -249,6 +282,9 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
     except KeyboardInterrupt as e:
         signum = e.args[0] if e.args and isinstance(e.args[0], int) else signal.SIGINT
         interrupted = 128 + signum
+        # the rollout being collected is lost (nothing was trained on it)
+        rollout = s["hyperparams"]["n_steps"] * s["n_envs"]
+        model.num_timesteps = max(trained_steps(model.num_timesteps, rollout), start)
         print(f"\ninterrupted at {model.num_timesteps} steps: saving to {out}", file=sys.stderr)
     finally:
         wall = time.perf_counter() - t0
@@ -264,6 +300,16 @@ def train(s: dict[str, Any], args: argparse.Namespace) -> tuple[Any, int]:
         config_io.write_yaml(out / CONFIG, config_record(s))
     model.get_env().close()
     return model, interrupted
+
+
+def draw_curve(out: Path) -> None:
+    """``out/curve.png`` from the run's Monitor CSVs (a notice if no episode ended)."""
+    from .curve import plot
+
+    try:
+        print(f"training curve: {plot(out)}")
+    except FileNotFoundError as e:
+        print(f"note: no training curve ({e})")
 
 
 def evaluate(s: dict[str, Any], episodes: int, seed: int) -> str | None:
@@ -294,7 +340,12 @@ def main(argv: list[str] | None = None) -> int:
         return run_seeds(args, sys.argv[1:] if argv is None else list(argv))
     if args.backend != "serial" or args.address:
         raise UsageError("--backend ray and --address train several seeds: give --seeds")
-    return run_one(args)
+    return run_one(args, command_line(sys.argv[1:] if argv is None else list(argv)))
+
+
+def command_line(argv: list[str]) -> str:
+    """The command ``config.yml`` records: ``python -m train.ppo`` with ``argv``."""
+    return shlex.join(["python", "-m", "train.ppo", *argv])
 
 
 def run_one(args: argparse.Namespace, command: str | None = None, stop=None) -> int:
@@ -313,11 +364,12 @@ def run_one(args: argparse.Namespace, command: str | None = None, stop=None) -> 
     run = s["run"]
     print(f"{run['num_timesteps']} steps in {run['train_wall_time_s']:.1f} s of training "
           f"({run['steps_per_s']:.0f} steps/s); saved to {s['out']}")  # fmt: skip
+    draw_curve(s["out"])
     if interrupted:
         print(f"resume with: python -m train.ppo --resume {s['out']}")
         return interrupted
-    if args.eval_episodes:
-        text = evaluate(s, args.eval_episodes, args.eval_seed)
+    if s["eval_plan"]["episodes"]:
+        text = evaluate(s, s["eval_plan"]["episodes"], s["eval_plan"]["seed"])
         if text:
             print(text)
     return 0
