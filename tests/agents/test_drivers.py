@@ -90,14 +90,21 @@ def test_the_gear_driver_finishes_an_easy_course_on_either_steer(steering):
 
 
 def test_the_gear_driver_steers_proportionally_on_a_variable_steer():
-    """The curvature demand over the gear's full-steer curvature (Table 1's turn radius
-    x steer_authority), clipped, to the nearest of L levels (index 0 full left)."""
+    """The path driver's belt difference over the unit's full difference at the gear and
+    throttle, clipped, to the nearest of L levels (index 0 full left): by hand, a 0.9
+    m/s difference wanted in third gear (n 1.69) at half throttle with authority 2 is
+    0.9 / (2 x 2 x 0.69 / 2.69 x 0.5 x 3.61) = 0.486 of full steer."""
     env = gym.make(GEAR, steering="variable", steer_levels=5, steer_authority=2.0, friction=0.8)
     drv = load_driver("gear", env)
     gears = tracked_env.physics.gear_table("measured")
     assert drv.turn_curvature[2] == pytest.approx(2.0 / gears[2].turn_radius, rel=1e-15)
     fractions = np.array([1.3, 1.0, 0.7, 0.3, 0.1, 0.0, -0.2, -0.6, -0.8, -5.0])
     np.testing.assert_array_equal(drv.proportional_steer(fractions), [0, 0, 1, 1, 2, 2, 2, 3, 4, 4])
+    third = gears[2]
+    assert third.steer_ratio == 1.69
+    full = 2.0 * 2.0 * 0.69 / 2.69 * 0.5 * third.max_speed
+    assert drv.full_ratio[2] * 2.0 * 0.5 * third.max_speed == pytest.approx(full, rel=1e-12)
+    assert 0.9 / full == pytest.approx(0.486, abs=5e-4) and third.max_speed == 3.61
     obs, _ = env.reset(seed=2)
     steer = []
     done = False
