@@ -1,0 +1,5 @@
+"""``python -m eval.handling``."""
+
+from .cli import main
+
+raise SystemExit(main())
