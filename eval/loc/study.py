@@ -57,7 +57,9 @@ def make_env(env_id: str, env_kwargs: dict):
 def driver_env(spec: str, env: str | None, env_kwargs: dict) -> tuple[str, dict]:
     """The env id a driver runs on, and the kwargs it is made with.
 
-    - ``ppo:DIR``: the env it was trained on (``DIR/config.yml``); ``--env`` must agree.
+    - ``ppo:DIR``: the env it was trained on (``DIR/config.yml``) unless ``--env`` names
+      another, which it then drives in its own action mode (a transfer study: the shipped
+      corner policy on the lane change; the model checks the observation's shape).
     - ``path`` (tracks) and ``gear`` (gear controls): ``--env`` in the driver's action
       mode, by default ``CVRT-Corner-v0`` and ``CVRT-CornerGear-v0``. An env in tracks
       mode is made in gear mode for the gear driver (``action_mode="gear"`` added to its
@@ -66,12 +68,16 @@ def driver_env(spec: str, env: str | None, env_kwargs: dict) -> tuple[str, dict]
     """
     s = parse_spec(spec)
     if s.kind == "ppo":
-        trained = run_config(s.path).get("env_id")
-        if trained and env is not None and env != trained:
-            raise ValueError(f"driver {spec!r} was trained on {trained}, not --env {env}")
-        return trained or env or DEFAULT_ENV["tracks"], dict(env_kwargs)
-    want = DRIVERS[s.kind].action_mode
-    env_id = env or DEFAULT_ENV[want or "tracks"]
+        run = run_config(s.path)
+        trained = run.get("env_id")
+        if trained is None or env is None or env == trained:
+            return trained or env or DEFAULT_ENV["tracks"], dict(env_kwargs)
+        made = make_env(trained, run.get("env_kwargs") or {})
+        want, env_id = made.unwrapped.cfg.action_mode, env
+        made.close()
+    else:
+        want = DRIVERS[s.kind].action_mode
+        env_id = env or DEFAULT_ENV[want or "tracks"]
     if want is None:
         return env_id, dict(env_kwargs)
     e = make_env(env_id, env_kwargs)

@@ -76,3 +76,16 @@ def test_the_gear_driver_runs_on_a_tracks_env_in_gear_mode(tmp_path, any_mode_en
     assert {k: v for k, v in rows[0].items() if k != "env_id"} == {
         k: v for k, v in gear_ref.items() if k != "env_id"
     }
+
+
+def test_a_shipped_policy_drives_another_env_in_its_own_action_mode():
+    """A transfer study: ppo:corner on the lane change as trained (tracks), ppo:gear in
+    gear mode; with no --env each runs on the env it was trained on."""
+    from eval.loc.study import driver_env
+
+    assert driver_env("ppo:corner", "CVRT-LaneChange-v0", {}) == ("CVRT-LaneChange-v0", {})
+    assert driver_env("ppo:gear", "CVRT-LaneChange-v0", {}) == (
+        "CVRT-LaneChange-v0",
+        {"action_mode": "gear"},
+    )
+    assert driver_env("ppo:gear", None, {}) == ("CVRT-CornerGear-v0", {})
