@@ -804,9 +804,10 @@ class EnvConfig:
     initial_offset: Range = (0.0, 0.0)
     initial_heading: Range = (0.0, 0.0)
     throttle_levels: int = 5  # gear mode: throttle indices 0..K-1
-    # gear mode's steer system: "fixed" (the CVR(T)'s TN15X, [P] Sec. 2 and Table 1) or
-    # "variable" (an infinitely variable steer on the same vehicle, as the hydrostatic
-    # steer units of Challenger 2 and Warrior give, [P] Sec. 1); tracked_env.actions
+    # gear mode's steer system: "fixed" (the CVR(T)'s TN15X transmission, public data:
+    # one steer ratio per gear, [P] Sec. 1 and Table 1) or "variable" (an infinitely
+    # variable steer on the same vehicle, as [P] Sec. 1 says Challenger 2 and Warrior
+    # have); tracked_env.actions
     steering: str = "fixed"
     # [-] the variable steer's positions, full left to full right (odd: one is
     # straight). Chosen: 9, steps of a quarter of full steer, so the gear driver's
