@@ -1048,11 +1048,24 @@ def _option_gear(name: str, value: Any, cfg: EnvConfig) -> int:
     return Integer(1, N_GEARS)(name, value)
 
 
+def _has_arcs(name: str, cfg: EnvConfig) -> None:
+    """A corner option needs arcs to act on: the lane change has none."""
+    if cfg.course.kind == "lane_change":
+        raise ValueError(f"option {name!r} has no corner to act on in the lane change")
+
+
 def _option_radius(name: str, value: Any, cfg: EnvConfig) -> float:
+    _has_arcs(name, cfg)
     return check_corner_radius(SETTINGS_BY_NAME["corner_radius"].parser.scalar(name, value), cfg)
 
 
+def _option_angle(name: str, value: Any, cfg: EnvConfig) -> float:
+    _has_arcs(name, cfg)
+    return SETTINGS_BY_NAME["corner_angle"].parser.scalar(name, value)
+
+
 def _option_direction(name: str, value: Any, cfg: EnvConfig) -> int | None:
+    _has_arcs(name, cfg)
     return Direction()(name, value) or None  # "random": as configured
 
 
@@ -1069,7 +1082,7 @@ OPTION_TABLE: dict[str, tuple[Callable[[str, Any, EnvConfig], Any], str]] = {
     "initial_speed": (_scalar_of("initial_speed"), "m/s"),
     "gear": (_option_gear, "1..7, gear env only"),
     "corner_radius": (_option_radius, "m"),
-    "corner_angle": (_scalar_of("corner_angle"), "rad"),
+    "corner_angle": (_option_angle, "rad"),
     "corner_direction": (_option_direction, "`'left'` / `'right'`"),
     "layout": (_option_layout, "`'iso3888-1'` / `'iso3888-2'`, lane change only"),
 }

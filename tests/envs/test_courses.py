@@ -275,6 +275,15 @@ def test_bad_courses_are_named(kwargs, match):
         gym.make(COURSE_ID, **kwargs)
 
 
+@pytest.mark.parametrize("option", ["corner_radius", "corner_angle", "corner_direction"])
+def test_corner_options_on_the_lane_change_are_refused(option):
+    env = gym.make(LANE_CHANGE_ID)
+    value = {"corner_radius": 20.0, "corner_angle": 1.0, "corner_direction": "left"}[option]
+    with pytest.raises(ValueError, match=f"option '{option}' has no corner to act on"):
+        env.reset(options={option: value})
+    env.close()
+
+
 def test_layout_option_off_the_lane_change_is_refused():
     env = gym.make(COURSE_ID)
     with pytest.raises(ValueError, match="option 'layout' applies to the lane change"):
