@@ -1,7 +1,7 @@
 """Courses as data: a centreline of pieces, a width profile and gated sections, and the
 one batched projection (progress, lateral and heading error, curvature) every course uses.
 
-A course is one row of floats (named indices below), so a batch of courses is an
+A course is one row of floats (named indices: :mod:`tracked_env.course_pieces`), so a batch of courses is an
 (N, NCOURSE) array and the geometry kernels loop over it. The row holds up to
 :data:`MAX_PIECES` pieces laid end to end from the origin heading +x (course frame =
 world frame), each with its start pose, length and the constants its projection needs,
@@ -35,162 +35,58 @@ import math
 import numpy as np
 from numba import njit
 
-# ---------------------------------------------------------------- the row layout
-
-STRAIGHT, ARC, CLOTHOID, OFFSET = 0, 1, 2, 3
-PIECE_KINDS = {"straight": STRAIGHT, "arc": ARC, "clothoid": CLOTHOID, "offset": OFFSET}
-
-MAX_PIECES = 16  # pieces a row holds (a lane change needs 6, an S-bend with spirals 9)
-MAX_CORNERS = 8  # corners (curved sections) whose place a row records
-
-# header
-NPIECES = 0  # pieces in use
-LENGTH = 1  # [m] centreline length: the finish
-MAX_CURVATURE = 2  # [1/m] the largest |curvature| anywhere on the centreline
-NCORNERS = 3  # curved sections recorded (friction patches and steps are placed on one)
-CORNERS = 4  # (entry progress [m], length [m]) of each, MAX_CORNERS pairs
-HEADER = CORNERS + 2 * MAX_CORNERS
-
-# per piece, at HEADER + p * NPIECE
-KIND = 0  # STRAIGHT / ARC / CLOTHOID / OFFSET
-S0 = 1  # [m] progress at the piece's start
-LEN = 2  # [m] centreline length of the piece
-X0, Y0, H0 = 3, 4, 5  # [m, m, rad] start pose
-COS0, SIN0 = 6, 7  # cos and sin of H0
-X1, Y1, H1 = 8, 9, 10  # end pose
-P1, P2, P3 = 11, 12, 13  # ARC: R, angle, direction; CLOTHOID: k0, k1; OFFSET: along, offset
-CX, CY = 14, 15  # ARC: centre [m]
-COSA = 16  # ARC: cos(angle)
-LEFT = 17  # [m] left edge (road edge, or cone line if gated) from the centreline
-RIGHT = 18  # [m] right edge, as a positive distance
-GATE = 19  # 1.0: a gated section (cones), 0.0: road
-NPIECE = 20
-NCOURSE = HEADER + MAX_PIECES * NPIECE
-
-#: Gauss-Legendre nodes and weights on [0, 1] (8 points: exact for polynomials of
-#: degree 15; a clothoid turning 90 deg over the piece integrates to about 1e-13).
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
-GL_NODES = 0.5 * (_GL_X + 1.0)
-GL_WEIGHTS = 0.5 * _GL_W
-
-
-@njit(cache=True)
-def _norm(a, b):
-    return math.sqrt(a * a + b * b)  # not hypot: these lengths cannot overflow
-
-
-@njit(cache=True)
-def _wrap(a):
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def course_length(c: np.ndarray) -> np.ndarray | float:
-    """Centreline length [m] (the finish) of one course row (NCOURSE,) or of every row
-    of a batch (N, NCOURSE)."""
-    return c[..., LENGTH]
-
-
-def piece_count(c: np.ndarray) -> int:
-    return int(c[NPIECES])
-
-
-def piece(c: np.ndarray, p: int) -> np.ndarray:
-    """The fields of piece ``p`` of course row ``c`` (a view, NPIECE floats)."""
-    o = HEADER + p * NPIECE
-    return c[o : o + NPIECE]
-
-
-# ---------------------------------------------------------------- local geometry of a piece
-
-
-@njit(cache=True)
-def _clothoid_heading(k0, k1, length, t):
-    """Heading change [rad] at arc length ``t`` along a clothoid from ``k0`` to ``k1``."""
-    return k0 * t + 0.5 * (k1 - k0) * t * t / length
-
-
-@njit(cache=True)
-def _clothoid_point(x0, y0, h0, k0, k1, length, t, nodes, weights):
-    """Point at arc length ``t`` of a clothoid starting at (x0, y0) heading h0:
-    (x0, y0) + int_0^t (cos h, sin h), by Gauss-Legendre quadrature."""
-    x, y = 0.0, 0.0
-    for i in range(nodes.shape[0]):
-        h = h0 + _clothoid_heading(k0, k1, length, t * nodes[i])
-        x += weights[i] * math.cos(h)
-        y += weights[i] * math.sin(h)
-    return x0 + t * x, y0 + t * y
-
-
-@njit(cache=True)
-def _offset_shape(along, offset, xi):
-    """(f, f', f'') of the lateral offset ``f(xi) = offset (1 - cos(pi xi / along)) / 2``."""
-    w = math.pi / along
-    return (
-        0.5 * offset * (1.0 - math.cos(w * xi)),
-        0.5 * offset * w * math.sin(w * xi),
-        0.5 * offset * w * w * math.cos(w * xi),
-    )
-
-
-@njit(cache=True)
-def _offset_arclength(along, offset, xi, nodes, weights):
-    """Centreline length [m] from the start of an OFFSET piece to local ``xi``."""
-    total = 0.0
-    for i in range(nodes.shape[0]):
-        _, d1, _ = _offset_shape(along, offset, xi * nodes[i])
-        total += weights[i] * math.sqrt(1.0 + d1 * d1)
-    return xi * total
-
-
-@njit(cache=True)
-def _offset_xi(along, offset, length, t, nodes, weights):
-    """Local ``xi`` of the point at centreline length ``t`` on an OFFSET piece (Newton)."""
-    xi = t * along / length
-    for _ in range(20):
-        _, d1, _ = _offset_shape(along, offset, xi)
-        step = (_offset_arclength(along, offset, xi, nodes, weights) - t) / math.sqrt(1 + d1 * d1)
-        xi -= step
-        if abs(step) < 1e-12:
-            break
-    return min(max(xi, 0.0), along)
-
-
-@njit(cache=True)
-def _piece_curvature(q, t, nodes, weights):
-    """Signed curvature [1/m] at length ``t`` into piece ``q`` (its fields)."""
-    kind = q[KIND]
-    if kind == ARC:
-        return q[P3] / q[P1]
-    if kind == CLOTHOID:
-        return q[P1] + (q[P2] - q[P1]) * t / q[LEN]
-    if kind == OFFSET:
-        xi = _offset_xi(q[P1], q[P2], q[LEN], t, nodes, weights)
-        _, d1, d2 = _offset_shape(q[P1], q[P2], xi)
-        return d2 / (1.0 + d1 * d1) ** 1.5
-    return 0.0
-
-
-@njit(cache=True)
-def _local_point(q, t, nodes, weights):
-    """(x, y, heading) at length ``t`` into piece ``q`` (0 <= t <= its length)."""
-    kind = q[KIND]
-    if kind == STRAIGHT:
-        return q[X0] + t * q[COS0], q[Y0] + t * q[SIN0], q[H0]
-    if kind == ARC:
-        rc, d = q[P1], q[P3]
-        h = q[H0] + d * t / rc
-        return q[CX] + d * rc * math.sin(h), q[CY] - d * rc * math.cos(h), h
-    if kind == CLOTHOID:
-        x, y = _clothoid_point(q[X0], q[Y0], q[H0], q[P1], q[P2], q[LEN], t, nodes, weights)
-        return x, y, q[H0] + _clothoid_heading(q[P1], q[P2], q[LEN], t)
-    xi = _offset_xi(q[P1], q[P2], q[LEN], t, nodes, weights)
-    f, d1, _ = _offset_shape(q[P1], q[P2], xi)
-    return (
-        q[X0] + xi * q[COS0] - f * q[SIN0],
-        q[Y0] + xi * q[SIN0] + f * q[COS0],
-        q[H0] + math.atan(d1),
-    )
-
+from .course_lines import centreline, centreline_bounds, edge_lines  # noqa: F401 (re-exported)
+from .course_pieces import (  # noqa: F401 (the row layout, re-exported: course.X)
+    ARC,
+    CLOTHOID,
+    CORNERS,
+    COS0,
+    COSA,
+    CX,
+    CY,
+    GATE,
+    GL_NODES,
+    GL_WEIGHTS,
+    H0,
+    H1,
+    HEADER,
+    KIND,
+    LEFT,
+    LEN,
+    LENGTH,
+    MAX_CORNERS,
+    MAX_CURVATURE,
+    MAX_PIECES,
+    NCORNERS,
+    NCOURSE,
+    NPIECE,
+    NPIECES,
+    OFFSET,
+    P1,
+    P2,
+    P3,
+    PIECE_KINDS,
+    RIGHT,
+    S0,
+    SIN0,
+    STRAIGHT,
+    X0,
+    X1,
+    Y0,
+    Y1,
+    _clothoid_heading,
+    _clothoid_point,
+    _local_point,
+    _norm,
+    _offset_arclength,
+    _offset_shape,
+    _offset_xi,
+    _piece_curvature,
+    _wrap,
+    course_length,
+    piece,
+    piece_count,
+)
 
 # ---------------------------------------------------------------- building a row
 
@@ -523,125 +419,6 @@ def project_points(c, xs, ys, s_out, e_out):
         s, e, _, _ = project(c, xs[i], ys[i])
         s_out[i] = s
         e_out[i] = e
-
-
-# ---------------------------------------------------------------- sampling the centreline
-
-
-def centreline(c: np.ndarray, step: float = 0.5) -> np.ndarray:
-    """Points (M, 2) [m] along the centreline from start to end, about ``step`` apart."""
-    length = float(course_length(c))
-    s = np.linspace(0.0, length, max(2, int(length / step) + 1))
-    x = np.empty_like(s)
-    y = np.empty_like(s)
-    n = piece_count(c)
-    # each piece is sampled from its own start point, chained as these formulas give it
-    # (so that a corner's points are those of the straight-arc-straight formulas)
-    sx, sy = 0.0, 0.0
-    for p in range(n):
-        q = piece(c, p)
-        lo, hi = q[S0], q[S0] + q[LEN]
-        m = np.ones(s.size, dtype=bool)
-        if p > 0:
-            m &= s > lo
-        if p < n - 1:
-            m &= s <= hi
-        t = s[m] - lo
-        kind = q[KIND]
-        if kind == STRAIGHT:
-            x[m] = sx + t * q[COS0]
-            y[m] = sy + t * q[SIN0]
-            ex, ey = sx + q[LEN] * q[COS0], sy + q[LEN] * q[SIN0]
-        elif kind == ARC:
-            rc, d = q[P1], q[P3]
-            ang = t / rc
-            fx, fy = rc * np.sin(ang), d * rc * (1.0 - np.cos(ang))
-            x[m] = sx + fx * q[COS0] - fy * q[SIN0]
-            y[m] = sy + fx * q[SIN0] + fy * q[COS0]
-            th = q[P2]
-            gx, gy = rc * math.sin(th), d * rc * (1.0 - math.cos(th))
-            ex, ey = sx + gx * q[COS0] - gy * q[SIN0], sy + gx * q[SIN0] + gy * q[COS0]
-        else:
-            pts = np.array([_local_point(q, float(v), GL_NODES, GL_WEIGHTS)[:2] for v in t])
-            x[m] = pts[:, 0] if t.size else x[m]
-            y[m] = pts[:, 1] if t.size else y[m]
-            ex, ey = q[X1], q[Y1]
-        sx, sy = ex, ey
-    return np.stack([x, y], axis=1)
-
-
-def centreline_bounds(courses: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
-    """``(lower, upper)`` (k, 2) [m]: per course row, the least and greatest (x, y) of
-    :func:`centreline` ``(c, step)``'s points, equal to them bit for bit, computed for
-    all k courses together where their pieces are straights and arcs (the others one by
-    one)."""
-    k = courses.shape[0]
-    lower, upper = np.empty((k, 2)), np.empty((k, 2))
-    kinds = courses[:, HEADER + KIND : HEADER + MAX_PIECES * NPIECE : NPIECE]
-    used = np.arange(MAX_PIECES)[None, :] < courses[:, NPIECES, None]
-    simple = np.flatnonzero(((kinds == STRAIGHT) | (kinds == ARC) | ~used).all(axis=1)).tolist()
-    for b in sorted(set(range(k)) - set(simple)):
-        pts = centreline(courses[b], step)
-        lower[b], upper[b] = pts.min(axis=0), pts.max(axis=0)
-    if not simple:
-        return lower, upper
-    cs = courses[simple]
-    lengths = course_length(cs)
-    parts = [np.linspace(0.0, float(n), max(2, int(n / step) + 1)) for n in lengths]
-    counts = np.array([q.size for q in parts])
-    s = np.concatenate(parts)
-    owner = np.repeat(np.arange(len(simple)), counts)
-    x, y = np.empty_like(s), np.empty_like(s)
-    npieces = cs[:, NPIECES].astype(np.int64)
-    # each piece's sampled start point, chained by centreline's scalar formulas
-    starts = np.zeros((len(simple), MAX_PIECES, 2))
-    for j, c in enumerate(cs.tolist()):  # Python floats: the same IEEE arithmetic, faster
-        sx, sy = 0.0, 0.0
-        for p in range(int(npieces[j])):
-            q = c[HEADER + p * NPIECE : HEADER + (p + 1) * NPIECE]
-            starts[j, p] = sx, sy
-            if q[KIND] == STRAIGHT:
-                sx, sy = sx + q[LEN] * q[COS0], sy + q[LEN] * q[SIN0]
-            else:
-                rc, d, th = q[P1], q[P3], q[P2]
-                gx, gy = rc * math.sin(th), d * rc * (1.0 - math.cos(th))
-                sx, sy = sx + gx * q[COS0] - gy * q[SIN0], sy + gx * q[SIN0] + gy * q[COS0]
-    for p in range(int(npieces.max())):
-        o = HEADER + p * NPIECE
-        f = cs[owner, o : o + NPIECE]  # (samples, NPIECE): the fields of piece p
-        n_of = npieces[owner]
-        lo, hi = f[:, S0], f[:, S0] + f[:, LEN]
-        m = p < n_of
-        m &= (s > lo) | (p == 0)
-        m &= (s <= hi) | (p == n_of - 1)
-        f, t = f[m], s[m] - lo[m]
-        sx, sy = starts[owner[m], p, 0], starts[owner[m], p, 1]
-        arc = f[:, KIND] == ARC
-        xs, ys = sx + t * f[:, COS0], sy + t * f[:, SIN0]
-        rc, d = f[arc, P1], f[arc, P3]
-        ang = t[arc] / rc
-        fx, fy = rc * np.sin(ang), d * rc * (1.0 - np.cos(ang))
-        xs[arc] = sx[arc] + fx * f[arc, COS0] - fy * f[arc, SIN0]
-        ys[arc] = sy[arc] + fx * f[arc, SIN0] + fy * f[arc, COS0]
-        x[m], y[m] = xs, ys
-    first = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    lower[simple] = np.stack([np.minimum.reduceat(x, first), np.minimum.reduceat(y, first)], 1)
-    upper[simple] = np.stack([np.maximum.reduceat(x, first), np.maximum.reduceat(y, first)], 1)
-    return lower, upper
-
-
-def edge_lines(c: np.ndarray, step: float = 0.5) -> list[tuple[np.ndarray, np.ndarray, bool]]:
-    """Per piece: its left and right edge lines (M, 2) [m] and whether it is gated."""
-    out = []
-    for p in range(piece_count(c)):
-        q = piece(c, p)
-        ts = np.linspace(0.0, q[LEN], max(2, int(q[LEN] / step) + 1))
-        pts = np.array([_local_point(q, float(t), GL_NODES, GL_WEIGHTS) for t in ts])
-        nx, ny = -np.sin(pts[:, 2]), np.cos(pts[:, 2])
-        left = np.stack([pts[:, 0] + q[LEFT] * nx, pts[:, 1] + q[LEFT] * ny], axis=1)
-        right = np.stack([pts[:, 0] - q[RIGHT] * nx, pts[:, 1] - q[RIGHT] * ny], axis=1)
-        out.append((left, right, bool(q[GATE] > 0.0)))
-    return out
 
 
 #: Friction-field kinds of :func:`friction_grids`: where a cell takes ``mu_in``.
