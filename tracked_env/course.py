@@ -1,8 +1,8 @@
 """Courses as data: a centreline of pieces, a width profile and gated sections, and the
 one batched projection (progress, lateral and heading error, curvature) every course uses.
 
-A course is one row of floats (named indices: :mod:`tracked_env.course_pieces`), so a batch of courses is an
-(N, NCOURSE) array and the geometry kernels loop over it. The row holds up to
+A course is one row of floats (named indices: :mod:`tracked_env.course_pieces`), so a
+batch of courses is an (N, NCOURSE) array and the geometry kernels loop over it. The row holds up to
 :data:`MAX_PIECES` pieces laid end to end from the origin heading +x (course frame =
 world frame), each with its start pose, length and the constants its projection needs,
 computed once by :func:`build_course`:
