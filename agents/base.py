@@ -12,6 +12,8 @@ import numpy as np
 
 from tracked_env.config import EnvConfig
 
+from .limits import HumanLimits, check, resolve_preset
+
 
 def env_config(env) -> EnvConfig:
     """The :class:`EnvConfig` of a single env, a native vector env or an SB3 VecEnv."""
@@ -60,6 +62,7 @@ class Driver:
                 f"the {self.name} driver drives {env_id} (action_mode {self.action_mode!r}); "
                 f"this env's action_mode is {self.cfg.action_mode!r}"
             )
+        params = resolve_preset(params, self.name) if self.presets else params
         unknown = sorted(set(params) - set(self.defaults()))
         if unknown:
             raise ValueError(
@@ -68,21 +71,38 @@ class Driver:
             )
         self.params = {**self.defaults(), **params}
         for k, v in self.params.items():
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
+            number = isinstance(v, (int, float)) and not isinstance(v, bool)
+            if not number or not (np.isfinite(v) or (k in self.unbounded and v == np.inf)):
                 raise ValueError(f"{self.name} driver parameter {k} must be a number, got {v!r}")
         self.obs = ObservationView(self.cfg)
+        self.limits = None
+        if "delay" in self.params:  # a driver with human limits (agents.limits)
+            check(self.params, self.name)
+            self.limits = HumanLimits(self.params, self.cfg.control_dt)
 
     name = "driver"
+    #: named parameter sets (``preset=NAME``), resolved before the parameters' checks
+    presets: dict = {}
+    #: parameters that may be ``inf``
+    unbounded: tuple = ()
+    #: the action columns the neuromuscular lag filters, and whether actions are levels
+    lagged: tuple = ()
+    discrete: bool = False
 
     @classmethod
     def defaults(cls) -> dict:
         return {}
 
-    def act(self, obs: np.ndarray) -> np.ndarray:
-        """Actions (N, k) for observations (N, D)."""
+    def act(self, obs: np.ndarray, noise: np.ndarray | None = None) -> np.ndarray:
+        """Actions (N, k) for observations (N, D); ``noise`` (N,) standard normal draws
+        for the steering noise of drivers with human limits (None: none)."""
         raise NotImplementedError
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
+        """(actions, state) for one observation (D,) or a batch (N, D). A driver with
+        active human limits (:mod:`agents.limits`) keeps per-env state in ``state``
+        (pass back what it returned) and resets the envs where ``episode_start`` is
+        true; without them ``state`` is returned as given."""
         obs = np.asarray(observation, dtype=np.float64)
         single = obs.ndim == 1
         batch = obs[None, :] if single else obs
@@ -91,7 +111,13 @@ class Driver:
                 f"observation must have shape ({len(self.obs.names)},) or "
                 f"(N, {len(self.obs.names)}), got {obs.shape}"
             )
-        actions = self.act(batch)
+        limits = self.limits
+        if limits is None or not limits.active:
+            actions = self.act(batch)
+            return (actions[0] if single else actions), state
+        state, perceived = limits.perceive(batch, state, episode_start)
+        actions = self.act(perceived, limits.noise(state))
+        actions = limits.lag(state, actions, list(self.lagged), self.discrete)
         return (actions[0] if single else actions), state
 
     def __repr__(self) -> str:

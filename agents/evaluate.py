@@ -110,10 +110,13 @@ def run_jobs(
         driver = load_driver(driver_spec, env.unwrapped)  # after the reset
         # step with driver.predict(obs, deterministic=True) until terminated or truncated
 
-    The path, gear and PPO drivers keep no state, so one instance serves every slot. A
-    random driver does (its generator): it is built afresh for each episode, from the
-    slot's generator just after the reset, exactly as in that loop, so its actions
-    too depend on the episode alone.
+    One instance serves every slot, given SB3's ``state`` back each step and
+    ``episode_start`` true for the slots just reset: a driver with human limits
+    (delay, lag, noise: :mod:`agents.limits`) keeps and resets its per-env state
+    there, exactly as that loop does from its first ``predict(obs, None, [True])``. A
+    random driver keeps state of another kind (its generator): it is built afresh for
+    each episode, from the slot's generator just after the reset, exactly as in that
+    loop, so its actions too depend on the episode alone.
     """
     from . import load_driver
 
@@ -179,6 +182,8 @@ def run_jobs(
                 slot_drivers[i] = RandomDriver(_SlotView(env.cfg, env.rngs[i]), **driver.params)
         return obs, mask
 
+    state = None  # SB3's per-env driver state
+    episode_start = np.ones(n, dtype=bool)
     try:
         obs, _ = start(np.ones(n, dtype=bool))
         while live.any():
@@ -186,7 +191,8 @@ def run_jobs(
                 for i in np.flatnonzero(live):
                     actions[i] = slot_drivers[i].predict(obs[i], deterministic=True)[0]
             else:
-                actions, _ = driver.predict(obs, deterministic=True)
+                actions, state = driver.predict(obs, state, episode_start, deterministic=True)
+            episode_start[:] = False
             obs, _, term, trunc, info = env.step(actions)
             np.maximum(peak_beta, np.abs(info["side_slip"]), out=peak_beta, where=live)
             np.maximum(peak_roll, np.abs(info["roll"]), out=peak_roll, where=live)
@@ -227,6 +233,7 @@ def run_jobs(
                 new_obs, reset = started
                 obs = obs.copy()
                 obs[reset] = new_obs[reset]
+                episode_start[reset] = True
     finally:
         venv.close()
     return outcomes  # type: ignore[return-value]

@@ -28,7 +28,11 @@ Parameters (``gear:name=value,...``): ``assumed_friction``, ``margin``, ``brake`
 ``lag``, ``lookahead``, ``min_lookahead`` as the path driver's (and, on a variable steer,
 ``yaw_gain``, ``lead``, ``slip_limit``, ``slip_gain``); ``engage``, ``release``
 [-]; ``speed_gain`` [-]; ``radius_margin`` [-]: a gear is kept only for corners at
-least this many times its turn radius.
+least this many times its turn radius; human limits (``delay``, ``nm_lag``,
+``preview_time``, ``noise``, ``noise_floor``, ``noise_seed``) and presets
+(``preset=novice``, ``preset=expert``) as the path driver's, see :mod:`agents.limits`
+(the lag acts on the steer and throttle positions, rounded to the nearest; the preview
+also limits the corner the gear is chosen for).
 """
 
 from __future__ import annotations
@@ -39,7 +43,8 @@ from tracked_env.actions import full_steer_curvature
 from tracked_env.physics import gear_table
 
 from .base import Driver
-from .planning import PLAN_DEFAULTS, plan
+from .limits import HUMAN_DEFAULTS, PRESETS
+from .planning import PLAN_DEFAULTS, plan, seen_curvature
 
 STEER_LEFT, STEER_NONE, STEER_RIGHT = 0, 1, 2  # the fixed steer's action indices
 
@@ -47,6 +52,10 @@ STEER_LEFT, STEER_NONE, STEER_RIGHT = 0, 1, 2  # the fixed steer's action indice
 class GearDriver(Driver):
     name = "gear"
     action_mode = "gear"
+    presets = PRESETS
+    unbounded = ("preview_time",)
+    lagged = (1, 2)  # steer and throttle, not the gear lever
+    discrete = True
 
     @classmethod
     def defaults(cls) -> dict:
@@ -60,6 +69,7 @@ class GearDriver(Driver):
             "lead": 2.0,
             "slip_limit": 0.05,
             "slip_gain": 3.0,
+            **HUMAN_DEFAULTS,
         }
 
     def __init__(self, env, **params):
@@ -79,12 +89,12 @@ class GearDriver(Driver):
         self.track_width = self.cfg.vehicle.suspension.track_width  # B [m]
         self.steer_levels = self.cfg.steer_levels
 
-    def act(self, obs: np.ndarray) -> np.ndarray:
+    def act(self, obs: np.ndarray, noise: np.ndarray | None = None) -> np.ndarray:
         p, o = self.params, self.obs
         n = obs.shape[0]
         u, v, demand = plan(o, obs, p)
         pace = o(obs, "target_speed")
-        kappa_ahead = o.curvature(obs)
+        kappa_ahead = seen_curvature(o, obs, p)
         # gear: top speed reaches the pace; turning circle fits the tightest corner ahead
         by_pace = np.searchsorted(self.top, pace)  # first gear with top >= pace
         by_pace = np.minimum(by_pace, self.top.size - 1)
@@ -99,12 +109,17 @@ class GearDriver(Driver):
         level = np.clip(np.rint(want / self.top[gear] * (self.levels - 1)), 0, self.levels - 1)
         k_gear = self.turn_curvature[gear]
         if self.variable:
-            steer = self.proportional_steer(self.steer_fraction(obs, u, demand, gear, level))
+            fraction = self.steer_fraction(obs, u, demand, gear, level)
+            if noise is not None:
+                fraction = fraction + (p["noise"] * np.abs(fraction) + p["noise_floor"]) * noise
+            steer = self.proportional_steer(fraction)
             return np.stack([gear, steer, level], axis=1).astype(np.int64)
         # steer with hysteresis on the curvature demand
         # judged on the curvature still missing (demand less the curvature now being
         # driven, r/u), since an engaged steer keeps turning the hull through the lag
         missing = demand - o(obs, "yaw_rate") / np.maximum(np.abs(u), 1.0)
+        if noise is not None:  # on the steer signal, missing over the gear's curvature
+            missing = missing + (p["noise"] * np.abs(missing) + p["noise_floor"] * k_gear) * noise
         engaged = np.rint(o(obs, "steer"))  # +1 left, 0, -1 right
         steer = np.full(n, STEER_NONE)
         steer[missing > p["engage"] * k_gear] = STEER_LEFT

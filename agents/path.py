@@ -17,7 +17,11 @@ Parameters (``path:name=value,...``):
 - ``slip_limit`` [rad], ``slip_gain`` [1/s]: beyond this side slip the driver
   counter-steers, asking for ``slip_gain`` rad/s of yaw rate per radian of excess;
 - ``lead`` [-]: each belt is commanded ``target + lead (target - belt)``, so the
-  transmission lag closes about ``1 + lead`` times faster.
+  transmission lag closes about ``1 + lead`` times faster;
+- human limits (``delay``, ``nm_lag``, ``preview_time``, ``noise``, ``noise_floor``,
+  ``noise_seed``) and presets (``preset=novice``, ``preset=expert``): see
+  :mod:`agents.limits`, sources there. The steering noise acts on half the belt
+  difference over the top belt speed; the lag on both belt commands.
 """
 
 from __future__ import annotations
@@ -25,16 +29,27 @@ from __future__ import annotations
 import numpy as np
 
 from .base import Driver
+from .limits import HUMAN_DEFAULTS, PRESETS
 from .planning import PLAN_DEFAULTS, plan
 
 
 class PathDriver(Driver):
     name = "path"
     action_mode = "tracks"
+    presets = PRESETS
+    unbounded = ("preview_time",)
+    lagged = (0, 1)
 
     @classmethod
     def defaults(cls) -> dict:
-        return {**PLAN_DEFAULTS, "yaw_gain": 1.0, "lead": 2.0, "slip_limit": 0.05, "slip_gain": 3.0}
+        return {
+            **PLAN_DEFAULTS,
+            "yaw_gain": 1.0,
+            "lead": 2.0,
+            "slip_limit": 0.05,
+            "slip_gain": 3.0,
+            **HUMAN_DEFAULTS,
+        }
 
     def __init__(self, env, **params):
         super().__init__(env, **params)
@@ -44,7 +59,7 @@ class PathDriver(Driver):
         self.track_width = self.cfg.vehicle.suspension.track_width  # B [m]
         self.max_speed = self.cfg.max_track_speed
 
-    def act(self, obs: np.ndarray) -> np.ndarray:
+    def act(self, obs: np.ndarray, noise: np.ndarray | None = None) -> np.ndarray:
         p, o = self.params, self.obs
         u, v, kappa = plan(o, obs, p)
         r = o(obs, "yaw_rate")
@@ -58,4 +73,8 @@ class PathDriver(Driver):
         target = np.stack([mean - 0.5 * diff, mean + 0.5 * diff], axis=1)
         belts = np.stack([o(obs, "track_speed_left"), o(obs, "track_speed_right")], axis=1)
         command = target + p["lead"] * (target - belts)
+        if noise is not None:  # on the steer s, half the belt difference over the top speed
+            s = 0.5 * (command[:, 1] - command[:, 0]) / self.max_speed
+            eps = (p["noise"] * np.abs(s) + p["noise_floor"]) * noise * self.max_speed
+            command = command + np.stack([-eps, eps], axis=1)
         return np.clip(command / self.max_speed, -1.0, 1.0).astype(np.float32)

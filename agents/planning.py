@@ -16,6 +16,8 @@ ask for is ``u`` times it.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 G = 9.81  # [m/s^2]
@@ -68,17 +70,32 @@ PLAN_DEFAULTS = {
 }
 
 
+def seen_curvature(view, obs: np.ndarray, p: dict) -> np.ndarray:
+    """(N, K) [1/m] the curvature preview as a driver with ``p["preview_time"]`` [s]
+    sees it: rows beyond ``preview_time * |u|`` metres read as straight road (0), all
+    but the nearest (the near point, always seen). All rows without a preview time."""
+    kappa = view.curvature(obs)
+    preview_time = p.get("preview_time", math.inf)
+    if not math.isfinite(preview_time):
+        return kappa
+    reach = np.maximum(preview_time * np.abs(view(obs, "u")), view.preview[0])
+    return np.where(view.preview[None, :] <= reach[:, None], kappa, 0.0)
+
+
 def plan(view, obs: np.ndarray, p: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(forward speed u, planned speed v, pursuit curvature demand) (N,) each, from a
-    batch of observations read through ``view`` (``agents.base.ObservationView``)."""
+    batch of observations read through ``view`` (``agents.base.ObservationView``).
+    With a ``preview_time`` [s] in ``p`` the curvature beyond it goes unseen
+    (:func:`seen_curvature`) and the pursuit's lookahead time is at most it."""
     u = view(obs, "u")
     mu_g = p["assumed_friction"] * G
-    kappa_ahead = view.curvature(obs)
+    kappa_ahead = seen_curvature(view, obs, p)
     pace = view(obs, "target_speed")
     v = planned_speed(
         kappa_ahead, view.preview, u, pace, p["margin"] * mu_g, p["brake"] * mu_g, p["lag"]
     )
-    lookahead = np.maximum(p["min_lookahead"], p["lookahead"] * np.abs(u))
+    lookahead_time = min(p["lookahead"], p.get("preview_time", math.inf))
+    lookahead = np.maximum(p["min_lookahead"], lookahead_time * np.abs(u))
     demand = pursuit_curvature(
         kappa_ahead[:, 0], view(obs, "lateral_error"), view(obs, "heading_error"), lookahead
     )
