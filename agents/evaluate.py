@@ -108,7 +108,9 @@ def run_jobs(
         env = gymnasium.make(env_id, **env_kwargs)
         obs, info = env.reset(seed=seed, options=options)
         driver = load_driver(driver_spec, env.unwrapped)  # after the reset
-        # step with driver.predict(obs, deterministic=True) until terminated or truncated
+        state, start = None, [True]
+        # step with action, state = driver.predict(obs, state, start, deterministic=True),
+        # then start = [False], until terminated or truncated
 
     One instance serves every slot, given SB3's ``state`` back each step and
     ``episode_start`` true for the slots just reset: a driver with human limits

@@ -34,8 +34,10 @@ def loss_episodes(results, conditions, drivers, seed, limit) -> list[dict]:
         obs, info = env.reset(seed=episode_seed(seed, cond, k), options=cond.options(cfg))
         drv = load_driver(driver, env.unwrapped)  # after the reset, as run_jobs builds it
         path = [(info["x"], info["y"])]
+        state, start = None, True  # SB3's per-env state, for drivers with human limits
         while True:
-            action, _ = drv.predict(obs, deterministic=True)
+            action, state = drv.predict(obs, state, [start], deterministic=True)
+            start = False
             obs, _, term, trunc, info = env.step(action)
             path.append((info["x"], info["y"]))
             if term or trunc or info["loss_of_control"]:
