@@ -68,12 +68,18 @@ PRESETS = {
         "noise": 0.05,
         "noise_floor": 0.005,
     },
+    # The novice keeps the expert's gains (a delay-adapted gain, as in McRuer's crossover
+    # model, is not modelled), so its limits stay short of the ranges' ends: at 0.3 s,
+    # 0.8 s and 0.2 together the tuned pursuit lost control in 88% of CVRT-Corner-v0's
+    # default draws (150 episodes; the neutral path driver 29%), a driver no study
+    # describes; these numbers give 45% [38, 53] there against the expert's 29% [23, 37],
+    # and 53.7% [47.0, 60.2] against 36.1% [30.0, 42.7] on eval.loc's low-friction set.
     "novice": {
-        "delay": 0.3,  # the top of 0.1-0.3 s
+        "delay": 0.25,  # inside 0.1-0.3 s, twice the expert's 0.12 s
         "nm_lag": 0.1,
-        "preview_time": 0.8,  # below the far point's 0.9 s
-        "noise": 0.2,
-        "noise_floor": 0.02,
+        "preview_time": 1.0,  # inside 0.5-2 s, half the expert's 2 s
+        "noise": 0.15,  # three times the expert's
+        "noise_floor": 0.015,
     },
 }
 
