@@ -3,7 +3,8 @@ deterministic) -> (action, state)``, on one observation or a batch ``(N, D)``.
 
 ``load_driver(spec, env)`` takes the spec grammar every CLI shares (``path``,
 ``path:assumed_friction=0.3,margin=0.8``, ``gear``, ``random``, ``ppo:PATH``, and
-``ppo:corner`` / ``ppo:gear`` for the shipped models).
+``ppo:corner`` / ``ppo:gear`` for the shipped models, ``replay:DIR`` for a person's
+recorded episodes).
 """
 
 from __future__ import annotations
@@ -34,6 +35,10 @@ def load_driver(spec: str | DriverSpec, env):
         from .ppo import PPODriver
 
         return PPODriver(env, s.path)
+    if s.kind == "replay":
+        from .human.replay import ReplayDriver
+
+        return ReplayDriver(env, s.path)
     return DRIVERS[s.kind](env, **s.params)
 
 

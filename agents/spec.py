@@ -1,5 +1,6 @@
 """The driver spec grammar every CLI shares: ``NAME[:key=value,...]``, ``ppo:PATH`` or
-``ppo:MODEL`` (a shipped model: ``ppo:corner``, ``ppo:gear``; see :mod:`agents.ppo`).
+``ppo:MODEL`` (a shipped model: ``ppo:corner``, ``ppo:gear``; see :mod:`agents.ppo`), or
+``replay:DIR`` (a person's recorded episodes; see :mod:`agents.human.replay`).
 
 Examples: ``path``, ``path:assumed_friction=0.3,margin=0.8``, ``gear``, ``random``,
 ``ppo:corner``, ``ppo:runs/quickstart``. Values are parsed as numbers or booleans where they
@@ -10,18 +11,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-KINDS = ("path", "gear", "random", "ppo")
+KINDS = ("path", "gear", "random", "ppo", "replay")
+#: the kinds whose spec is a path, ``KIND:PATH``
+PATH_KINDS = ("ppo", "replay")
 
 
 @dataclass(frozen=True)
 class DriverSpec:
     kind: str
     params: dict = field(default_factory=dict)
-    path: str | None = None  # ppo only
+    path: str | None = None  # ppo and replay only
 
     def __str__(self) -> str:
-        if self.kind == "ppo":
-            return f"ppo:{self.path}"
+        if self.kind in PATH_KINDS:
+            return f"{self.kind}:{self.path}"
         if not self.params:
             return self.kind
         return self.kind + ":" + ",".join(f"{k}={v}" for k, v in self.params.items())
@@ -46,10 +49,11 @@ def parse_spec(spec: str) -> DriverSpec:
     kind, _, rest = spec.strip().partition(":")
     if kind not in KINDS:
         raise ValueError(f"unknown driver {kind!r} in spec {spec!r}; choose from {list(KINDS)}")
-    if kind == "ppo":
+    if kind in PATH_KINDS:
         if not rest:
-            raise ValueError(f"driver spec {spec!r}: ppo needs a model path, as ppo:DIR")
-        return DriverSpec("ppo", path=rest)
+            what = "a model path" if kind == "ppo" else "a recording"
+            raise ValueError(f"driver spec {spec!r}: {kind} needs {what}, as {kind}:DIR")
+        return DriverSpec(kind, path=rest)
     params = {}
     if rest:
         for item in rest.split(","):

@@ -125,8 +125,13 @@ def _run_on(edge: np.ndarray, end: int) -> np.ndarray:
 class Renderer:
     """Draws frames of one vehicle of a :class:`~tracked_env.task.CornerTask`."""
 
-    def __init__(self, size: int = FRAME_SIZE, px_per_m: float = PX_PER_M):
+    def __init__(
+        self, size: int = FRAME_SIZE, px_per_m: float = PX_PER_M, show_friction: bool = True
+    ):
+        """``show_friction`` False draws the road in one colour, with no friction
+        readout or legend: the view of a driver who must read friction from the slip."""
         self.size = size
+        self.show_friction = show_friction
         self.scale = px_per_m
         self.font = _font()
         self.legend = friction_legend(self.font)
@@ -141,7 +146,10 @@ class Renderer:
         xs = cx - half + g[None, :].repeat(n, 0)
         ys = cy + half - g[:, None].repeat(n, 1)  # image rows run down = world y falls
         fmap = task.batch.maps[i]
-        rgb = friction_pixels(fmap.mu_at(xs, ys))
+        if self.show_friction:
+            rgb = friction_pixels(fmap.mu_at(xs, ys))
+        else:
+            rgb = np.broadcast_to(FRICTION_LUT[-1], (n, n, 3)).copy()
         friction = Image.fromarray(rgb).resize((self.size, self.size), Image.NEAREST)
 
         def px(x, y):
@@ -169,7 +177,8 @@ class Renderer:
             draw.line([px(x, y) for x, y in path[-400:]], fill=(230, 60, 40), width=2)
         self._vehicle(draw, px, s, task.cfg.vehicle.suspension)
         self._readout(draw, task, i)
-        img.paste(self.legend, (4, self.size - 4 - self.legend.height))
+        if self.show_friction:
+            img.paste(self.legend, (4, self.size - 4 - self.legend.height))
         return np.asarray(img, dtype=np.uint8).copy()
 
     def _cones(self, draw, px, task, i: int) -> None:
@@ -228,9 +237,10 @@ class Renderer:
             f"speed {speed:5.2f} m/s ({3.6 * speed:5.1f} km/h)",
             f"side slip {math.degrees(o[L.SIDE_SLIP]):6.1f} deg   "
             f"roll {math.degrees(s[L.PHI]):5.1f} deg",
-            f"mu under tracks  left {o[L.MU_L]:.2f}  right {o[L.MU_R]:.2f}",
             f"t {task.batch.sim_time[i]:5.1f} s   progress {task.state.progress[i]:6.1f} m",
         ]
+        if self.show_friction:
+            lines.insert(2, f"mu under tracks  left {o[L.MU_L]:.2f}  right {o[L.MU_R]:.2f}")
         if task.cfg.action_mode == "gear":
             s_i = float(task.state.steer[i])
             steer = {1.0: "left", 0.0: "straight", -1.0: "right"}.get(s_i, f"{s_i:+.2f}")
