@@ -123,7 +123,9 @@ def compare(args) -> int:
     who = episodes[0].get("driver", "person")
     rows = {who: [e["result"] for e in episodes]}
     for spec in args.driver:
-        rows[spec] = run_jobs(spec, env_id, jobs, kwargs)
+        # a replay drives one env at a time, its episodes in order
+        slots = 1 if spec.startswith("replay:") else 256
+        rows[spec] = run_jobs(spec, env_id, jobs, kwargs, slots=slots)
     print(f"{len(jobs)} recorded episodes of {env_id} {kwargs} in {args.compare}")
     print()
     print(table(rows), end="")

@@ -74,20 +74,39 @@ def test_scripted_episode_drives_finishes_and_is_recorded(demo_run, capsys):
     assert np.all(np.diff(a["wall_time"]) >= 0)
 
 
-def test_replay_reproduces_the_trace_to_the_bit(demo_run):
-    [doc] = recording.load_episodes(demo_run)
+def replays_to_the_bit(out) -> None:
+    [doc] = recording.load_episodes(out)
     env = gym.make(doc["env_id"], **doc["env_kwargs"])
     env.reset(seed=doc["seed"], options=doc["options"])
-    driver = load_driver(f"replay:{demo_run}", env.unwrapped)
-    assert driver.jobs == [(0, None)]
+    driver = load_driver(f"replay:{out}", env.unwrapped)
+    assert driver.jobs == [(doc["seed"], None)]
     states = [env.unwrapped.task.batch.states[0].copy()]
     obs = None
     for _ in range(doc["steps"]):
-        action, _ = driver.predict(obs if obs is not None else np.zeros(20))
+        action, _ = driver.predict(obs if obs is not None else np.zeros(3))
         obs, _, term, trunc, _ = env.step(action)
         states.append(env.unwrapped.task.batch.states[0].copy())
     assert term or trunc
     assert np.array_equal(np.asarray(states), doc["arrays"]["states"])
+
+
+def test_replay_reproduces_the_trace_to_the_bit(demo_run):
+    replays_to_the_bit(demo_run)
+
+
+def test_gear_controls_on_a_variable_steer_record_and_replay(tmp_path):
+    script = tmp_path / "gear.jsonl"
+    events = [(0.0, "w"), (0.1, "up"), (0.2, "up"), (0.3, "up"), (2.0, "left")]
+    lines = [{"t": t, "type": "keydown", "key": k} for t, k in events]
+    lines.append({"t": 3.0, "type": "keyup", "key": "left"})
+    script.write_text("\n".join(json.dumps(e) for e in lines) + "\n")
+    kwargs = '{"action_mode": "gear", "steering": "variable", "steer_levels": 7}'
+    assert drive(tmp_path / "rec", script, 1, "--env-kwargs", kwargs) == 0
+    [doc] = recording.load_episodes(tmp_path / "rec")
+    a = doc["arrays"]["actions"]
+    assert a.dtype == np.int64 and a[:, 0].max() == 1 and a[:, 2].max() == 3
+    assert set(a[:, 1]) == {0, 1, 2, 3}  # the steer ramped through its levels to full left
+    replays_to_the_bit(tmp_path / "rec")
 
 
 def test_pause_holds_the_car_and_the_script(demo_run, tmp_path):
@@ -146,10 +165,14 @@ def test_sigkill_keeps_finished_episodes_and_the_rerun_resumes(tmp_path):
 
 
 def test_compare_puts_drivers_on_the_recorded_episodes(demo_run, capsys):
-    assert cli.main(["--compare", str(demo_run), "--driver", "path"]) == 0
+    spec = f"replay:{demo_run}"
+    assert cli.main(["--compare", str(demo_run), "--driver", "path", "--driver", spec]) == 0
     out = capsys.readouterr().out
     assert "| `script` | 1 | 100.0% [20.7, 100.0]" in out
     assert "| `path` | 1 |" in out and "spin out" in out
+    mine = next(x for x in out.splitlines() if x.startswith("| `script`"))
+    replay = next(x for x in out.splitlines() if x.startswith(f"| `{spec}`"))
+    assert replay.split("|")[2:] == mine.split("|")[2:]  # the replay is the drive
 
 
 def test_hud_renders(tmp_path):
