@@ -40,7 +40,6 @@ class Run:
     out: str
     script: list | None = None
     fast: bool = False
-    gamepad: bool | None = None
     outcomes: list[EpisodeOutcome] = field(default_factory=list)
 
 
