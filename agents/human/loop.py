@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import gymnasium as gym
 import numpy as np
@@ -40,7 +40,6 @@ class Run:
     out: str
     script: list | None = None
     fast: bool = False
-    outcomes: list[EpisodeOutcome] = field(default_factory=list)
 
 
 class Quit(Exception):
