@@ -240,3 +240,13 @@ def test_replay_of_a_directory_without_episodes_is_a_clear_error(tmp_path):
 def test_gamepad_with_none_connected_is_a_clear_error(tmp_path, capsys):
     assert drive(tmp_path / "rec", DEMO, 1, "--gamepad") == 2
     assert "no gamepad or steering wheel is connected" in capsys.readouterr().err
+
+
+def test_quit_mid_episode_keeps_nothing_half_done(demo_run, tmp_path, capsys):
+    """Quit in episode 1: episode 0 (the demo's drive) is kept, episode 1 is not."""
+    script = tmp_path / "quit.jsonl"
+    script.write_text(DEMO.read_text() + '{"t": 9.0, "type": "keydown", "key": "escape"}\n')
+    assert drive(tmp_path / "rec", script, 2) == 0
+    assert "quit: every finished episode is kept" in capsys.readouterr().out
+    assert [f.name for f in recording.episode_files(tmp_path / "rec")] == ["episode_000.json"]
+    assert not list((tmp_path / "rec").glob("*.tmp"))
