@@ -890,6 +890,25 @@ def check_course(cfg: EnvConfig) -> None:
 # ---------------------------------------------------------------- constructor kwargs
 
 
+def parse_kwarg_items(items: list[str] | None, flag: str = "--env-kwargs") -> dict[str, Any]:
+    """Every CLI's ``--env-kwargs k=v ...``: each value read as YAML (``target_speed=[3, 6]``,
+    ``friction=0.3``, ``course=s_bend``), dotted keys (``vehicle.hull.cg_height=1.3``)
+    folded into nested settings (:func:`expand_dotted`). Raises ``ValueError`` naming a
+    malformed item."""
+    import yaml
+
+    out: dict[str, Any] = {}
+    for item in items or []:
+        key, eq, text = item.partition("=")
+        if not eq or not key.strip():
+            raise ValueError(f"{flag}: {item!r} is not key=value")
+        try:
+            out[key.strip()] = yaml.safe_load(text)
+        except yaml.YAMLError as e:
+            raise ValueError(f"{flag}: cannot read the value of {item!r} ({e})") from None
+    return expand_dotted(out)
+
+
 def expand_dotted(kwargs: Mapping[str, Any]) -> dict[str, Any]:
     """``kwargs`` with dotted keys folded into the settings they name: each key's
     head is a kwarg or a config path (``vehicle`` for ``vehicle_params``,

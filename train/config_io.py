@@ -27,7 +27,7 @@ from typing import Any
 
 import yaml
 
-from tracked_env.config import expand_dotted
+from tracked_env.config import parse_kwarg_items
 
 #: The zoo's keys that are not PPO arguments.
 ZOO_KEYS = ("n_envs", "n_timesteps", "policy", "normalize", "env_wrapper")
@@ -207,20 +207,9 @@ def ppo_kwargs(hyperparams: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def parse_env_kwargs(items: list[str] | None) -> dict[str, Any]:
-    """``["k=v", ...]`` to a dict, each value read as a YAML scalar or list (as the zoo's
-    ``--env-kwargs``): ``target_speed=[3, 6]``, ``mu=0.3``, ``direction=left``; dotted
-    keys (``vehicle.hull.cg_height=1.3``) folded into nested settings
-    (:func:`tracked_env.config.expand_dotted`)."""
-    out: dict[str, Any] = {}
-    for item in items or []:
-        key, eq, text = item.partition("=")
-        if not eq or not key.strip():
-            raise ValueError(f"--env-kwargs: {item!r} is not key=value")
-        try:
-            out[key.strip()] = yaml.safe_load(text)
-        except yaml.YAMLError as e:
-            raise ValueError(f"--env-kwargs: cannot read the value of {item!r} ({e})") from None
-    return expand_dotted(out)
+    """``--env-kwargs k=v ...`` as the zoo reads them
+    (:func:`tracked_env.config.parse_kwarg_items`)."""
+    return parse_kwarg_items(items)
 
 
 def plain(value: Any) -> Any:

@@ -18,6 +18,8 @@ import os
 import sys
 from pathlib import Path
 
+from tracked_env.config import parse_kwarg_items
+
 from . import recording
 from .summary import table
 
@@ -27,7 +29,13 @@ DEFAULT_CONTROL_DT = 0.05
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m agents.human", description=__doc__.split("\n")[0])
     p.add_argument("--env", default="CVRT-Corner-v0", help="env id (either action mode)")
-    p.add_argument("--env-kwargs", default="{}", help="env kwargs as JSON")
+    p.add_argument(
+        "--env-kwargs",
+        nargs="*",
+        default=[],
+        metavar="KEY=VALUE",
+        help="env kwargs, values read as YAML (e.g. steering=variable), as every CLI's",
+    )
     p.add_argument("--episodes", type=int, default=3, help="episodes in DIR when done")
     p.add_argument("--seed", type=int, default=0, help="episode k is reset with seed + k")
     p.add_argument("--out", default="runs/human", help="the recording directory DIR")
@@ -57,12 +65,7 @@ def drive(args) -> int:
     check_control_dt(args.control_dt)
     if args.episodes < 1:
         raise ValueError(f"--episodes must be >= 1, got {args.episodes}")
-    try:
-        kwargs = json.loads(args.env_kwargs)
-    except json.JSONDecodeError as e:
-        raise ValueError(f"--env-kwargs must be a JSON object: {e.msg}") from None
-    if not isinstance(kwargs, dict):
-        raise ValueError(f"--env-kwargs must be a JSON object, got {args.env_kwargs!r}")
+    kwargs = parse_kwarg_items(args.env_kwargs)
     kwargs = {**kwargs, "control_dt": args.control_dt}
     script = load_script(args.script) if args.script else None
     out = Path(args.out)

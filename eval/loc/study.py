@@ -20,12 +20,11 @@ from importlib import metadata
 from pathlib import Path
 
 import gymnasium as gym
-import yaml
 
 import tracked_env  # noqa: F401  (registers the ids)
 from agents import DRIVERS, load_driver, parse_spec
 from agents.ppo import model_files, run_config
-from tracked_env.config import EnvConfig, expand_dotted
+from tracked_env.config import EnvConfig, parse_kwarg_items
 
 from .sweep import Block, run_sweep
 
@@ -34,15 +33,8 @@ DEFAULT_ENV = {"tracks": "CVRT-Corner-v0", "gear": "CVRT-CornerGear-v0"}
 
 
 def parse_env_kwargs(items: list[str]) -> dict:
-    """``["k=v", ...]``, values read as YAML, dotted keys (``vehicle.hull.cg_height=1.3``)
-    folded into nested settings (:func:`tracked_env.config.expand_dotted`)."""
-    out = {}
-    for item in items:
-        key, eq, text = item.partition("=")
-        if not eq or not key:
-            raise ValueError(f"--env-kwargs item {item!r} must be key=value")
-        out[key] = yaml.safe_load(text)
-    return expand_dotted(out)
+    """``--env-kwargs k=v ...``: :func:`tracked_env.config.parse_kwarg_items`."""
+    return parse_kwarg_items(items)
 
 
 def make_env(env_id: str, env_kwargs: dict):

@@ -100,8 +100,8 @@ def test_gear_controls_on_a_variable_steer_record_and_replay(tmp_path):
     lines = [{"t": t, "type": "keydown", "key": k} for t, k in events]
     lines.append({"t": 3.0, "type": "keyup", "key": "left"})
     script.write_text("\n".join(json.dumps(e) for e in lines) + "\n")
-    kwargs = '{"action_mode": "gear", "steering": "variable", "steer_levels": 7}'
-    assert drive(tmp_path / "rec", script, 1, "--env-kwargs", kwargs) == 0
+    kwargs = ["action_mode=gear", "steering=variable", "steer_levels=7"]
+    assert drive(tmp_path / "rec", script, 1, "--env-kwargs", *kwargs) == 0
     [doc] = recording.load_episodes(tmp_path / "rec")
     a = doc["arrays"]["actions"]
     assert a.dtype == np.int64 and a[:, 0].max() == 1 and a[:, 2].max() == 3
