@@ -49,6 +49,9 @@ def parser() -> argparse.ArgumentParser:
         "--realtime", action="store_true", help="pace to the wall clock even headless"
     )
     p.add_argument("--gamepad", action="store_true", help="require a gamepad or wheel")
+    p.add_argument(
+        "--screenshot", metavar="PNG", help="save the window as the first episode driven ends"
+    )
     p.add_argument("--compare", metavar="DIR", help="run --driver specs on DIR's episodes")
     p.add_argument("--driver", action="append", default=[], help="a driver spec (repeat)")
     return p
@@ -56,6 +59,14 @@ def parser() -> argparse.ArgumentParser:
 
 def _headless() -> bool:
     return os.environ.get("SDL_VIDEODRIVER") == "dummy"
+
+
+def save_png(pixels, path: Path) -> None:
+    """``pixels`` (H, W, 3) uint8 to a PNG at ``path``."""
+    from PIL import Image
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(pixels).save(path)
 
 
 def drive(args) -> int:
@@ -97,6 +108,8 @@ def drive(args) -> int:
             path = recording.write_episode(out, index, header, arrays, outcome, conditions)
             outcomes.append(outcome)
             print(f"episode {index}: {_verdict(outcome)} -> {path}", flush=True)
+            if args.screenshot and index == len(done):  # the window as the episode ended
+                save_png(window.snapshot(), Path(args.screenshot))
     except Quit:
         print("quit: every finished episode is kept; rerun the command to go on", flush=True)
     finally:

@@ -250,3 +250,15 @@ def test_quit_mid_episode_keeps_nothing_half_done(demo_run, tmp_path, capsys):
     assert "quit: every finished episode is kept" in capsys.readouterr().out
     assert [f.name for f in recording.episode_files(tmp_path / "rec")] == ["episode_000.json"]
     assert not list((tmp_path / "rec").glob("*.tmp"))
+
+
+def test_screenshot_of_the_window(tmp_path):
+    """``--screenshot`` saves the window (view and HUD) as the first episode ends."""
+    from PIL import Image
+
+    shot = tmp_path / "window.png"
+    argv = ["--episodes", "1", "--seed", "0", "--out", str(tmp_path / "rec")]
+    assert cli.main([*argv, "--script", str(DEMO), "--screenshot", str(shot)]) == 0
+    img = np.asarray(Image.open(shot))
+    assert img.ndim == 3 and img.shape[1] > img.shape[0]  # the view with the HUD beside it
+    assert img.std() > 10  # drawn, not blank
