@@ -22,42 +22,16 @@ import dataclasses
 import io
 import json
 import math
-import os
 import re
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from agents.evaluate import EpisodeOutcome
+from agents.files import atomic_write_bytes
 
 NAME = "episode_{:03d}"
 _PATTERN = re.compile(r"episode_(\d{3,})\.json$")
-
-
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` so that readers see the old file or the new, never half
-    (a temporary file in the same directory, fsynced and renamed into place), with the
-    mode a plain ``open(path, "wb")`` gives under the umask (as eval.loc's
-    ``atomic_write``)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.fchmod(fd, 0o666 & ~_umask())
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def _no_nan(v):

@@ -9,14 +9,12 @@ import csv
 import io
 import json
 import math
-import os
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
 from agents import EpisodeOutcome, wilson_interval
 from agents.evaluate import pace_stats
+from agents.files import atomic_write  # noqa: F401 (eval.loc's writer, re-exported)
 from tracked_env.events import LOC_KINDS
 
 from .conditions import AXES, Condition
@@ -77,33 +75,6 @@ def row(driver: str, condition: Condition, outcomes: list[EpisodeOutcome]) -> di
         limit_speed=pace["limit_speed"],
     )
     return out
-
-
-def _umask() -> int:
-    """The process's umask (read by setting it and putting it back)."""
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def atomic_write(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` so that readers see the old file or the new, never half.
-
-    The file gets the mode a plain ``open(path, "w")`` gives (0666 less the umask, 0644
-    under umask 022), not the 0600 of the temporary file it is renamed from, so a shared
-    study stays readable by colleagues."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.fchmod(fd, 0o666 & ~_umask())
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def to_csv(rows: list[dict]) -> str:
