@@ -1,8 +1,10 @@
-"""Atomic file writes, for every tool that records results (eval.loc's blocks and tables,
-agents.human's recordings): readers see the old file or the new, never half of one."""
+"""Writing results for every tool that records them (eval.loc's blocks and tables,
+agents.human's recordings): atomic writes (readers see the old file or the new, never
+half of one) and strict JSON (NaN as null)."""
 
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 from pathlib import Path
@@ -36,3 +38,15 @@ def atomic_write_bytes(path: Path, data: bytes) -> None:
 def atomic_write(path: Path, text: str) -> None:
     """:func:`atomic_write_bytes` of ``text`` (UTF-8)."""
     atomic_write_bytes(path, text.encode())
+
+
+def no_nan(v):
+    """``v`` with every NaN (no value: no finished episode, no curve) as None, so the
+    JSON written is strict (null, not NaN); dicts, lists and tuples are walked."""
+    if isinstance(v, float) and math.isnan(v):
+        return None
+    if isinstance(v, dict):
+        return {k: no_nan(x) for k, x in v.items()}
+    if isinstance(v, list | tuple):
+        return [no_nan(x) for x in v]
+    return v

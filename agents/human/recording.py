@@ -28,20 +28,10 @@ from pathlib import Path
 import numpy as np
 
 from agents.evaluate import EpisodeOutcome
-from agents.files import atomic_write_bytes
+from agents.files import atomic_write_bytes, no_nan
 
 NAME = "episode_{:03d}"
 _PATTERN = re.compile(r"episode_(\d{3,})\.json$")
-
-
-def _no_nan(v):
-    if isinstance(v, float) and math.isnan(v):
-        return None
-    if isinstance(v, dict):
-        return {k: _no_nan(x) for k, x in v.items()}
-    if isinstance(v, list | tuple):
-        return [_no_nan(x) for x in v]
-    return v
 
 
 def write_episode(
@@ -67,7 +57,7 @@ def write_episode(
         "conditions": conditions,
         "outcome": dataclasses.asdict(outcome),
     }
-    text = json.dumps(_no_nan(doc), indent=2, allow_nan=False, default=_plain) + "\n"
+    text = json.dumps(no_nan(doc), indent=2, allow_nan=False, default=_plain) + "\n"
     path = out / (NAME.format(index) + ".json")
     atomic_write_bytes(path, text.encode())
     return path

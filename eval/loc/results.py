@@ -14,7 +14,10 @@ import numpy as np
 
 from agents import EpisodeOutcome, wilson_interval
 from agents.evaluate import pace_stats
-from agents.files import atomic_write  # noqa: F401 (eval.loc's writer, re-exported)
+from agents.files import (
+    atomic_write,  # noqa: F401 (eval.loc's writer, re-exported)
+    no_nan,
+)
 from tracked_env.events import LOC_KINDS
 
 from .conditions import AXES, Condition
@@ -86,20 +89,9 @@ def to_csv(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
-def _no_nan(v):
-    """``v`` with every NaN (no value: no finished episode, no curve) as None (null)."""
-    if isinstance(v, float) and math.isnan(v):
-        return None
-    if isinstance(v, dict):
-        return {k: _no_nan(x) for k, x in v.items()}
-    if isinstance(v, list | tuple):
-        return [_no_nan(x) for x in v]
-    return v
-
-
 def to_json(header: dict, rows: list[dict]) -> str:
     """The rows and the run header as strict JSON (a NaN is written null)."""
-    doc = _no_nan({"header": header, "rows": rows})
+    doc = no_nan({"header": header, "rows": rows})
     return json.dumps(doc, indent=2, allow_nan=False) + "\n"
 
 
