@@ -1,6 +1,6 @@
 """The pace-relative action: one map (tracked_env.wrappers.PaceAction) behind the
 single-env and native-vector Gymnasium wrappers, SB3's VecEnv form and the ppo: driver;
-importable without SB3; stacked as a CleanRL user stacks it (the README's example)."""
+importable without SB3; stacked as a CleanRL user stacks it (the docs' example)."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ from tracked_env.sb3 import make_vec_env
 from tracked_env.wrappers import PaceAction, PaceRelativeAction, PaceRelativeVectorAction
 
 ID = "CVRT-Corner-v0"
-README = Path(__file__).resolve().parents[2] / "README.md"
+TRAINING_PAGE = Path(__file__).resolve().parents[2] / "docs" / "training.md"
 
 
 def test_the_map_by_hand():
@@ -60,16 +60,18 @@ def test_importable_and_usable_without_sb3_or_torch():
     assert r.returncode == 0 and r.stdout.strip() == "ok", r.stderr
 
 
-def _readme_example() -> str:
-    text = README.read_text()
+def _docs_example() -> str:
+    text = TRAINING_PAGE.read_text()
     block = re.search(r"<!-- cleanrl:begin -->\s*```python\n(.*?)```", text, re.S)
-    assert block, "README: the CleanRL example between <!-- cleanrl:begin --> and its block"
+    assert block, (
+        "docs/training.md: the CleanRL example between <!-- cleanrl:begin --> and its block"
+    )
     return block.group(1)
 
 
-def test_the_readmes_cleanrl_example_runs():
+def test_the_docs_cleanrl_example_runs():
     scope: dict = {}
-    exec(compile(_readme_example(), "README.md (CleanRL example)", "exec"), scope)
+    exec(compile(_docs_example(), "docs/training.md (CleanRL example)", "exec"), scope)
     envs = scope["envs"]
     assert isinstance(envs, gym.vector.SyncVectorEnv)
     # a zero action drives at the pace: after 20 s (200 steps) some episodes have ended,

@@ -1,5 +1,5 @@
 """The configuration table (tracked_env.config.SETTINGS): one row per kwarg drives the
-kwarg parsing, the config types' own checks, the reset options' bounds, the README's
+kwarg parsing, the config types' own checks, the reset options' bounds, the docs'
 list, ``gymnasium.make(id, config=...)`` and the YAML round trip."""
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ from tracked_env.physics import VehicleParams
 
 from .conftest import GEAR_ID, TRACKS_ID
 
-README = Path(__file__).resolve().parents[2] / "README.md"
+SETTINGS_PAGE = Path(__file__).resolve().parents[2] / "docs" / "settings.md"
 
 
 def test_every_kwarg_has_one_row_and_every_row_a_home():
@@ -317,13 +317,13 @@ def test_bad_dotted_keys_raise_naming_them(kwargs, word):
         expand_dotted(kwargs)
 
 
-# ---------------------------------------------------------------- the README's list
+# ---------------------------------------------------------------- the docs' list
 
 
-def test_readme_lists_every_kwarg_from_the_table():
-    text = README.read_text()
+def test_the_settings_page_lists_every_kwarg_from_the_table():
+    text = SETTINGS_PAGE.read_text()
     m = re.search(r"<!-- settings:begin -->\n(.*?)\n<!-- settings:end -->", text, re.S)
-    assert m, "README.md must hold the kwarg table between settings markers"
+    assert m, "docs/settings.md must hold the kwarg table between settings markers"
     assert m.group(1).strip() == settings_markdown().strip(), (
-        "README kwarg table is stale: paste tracked_env.config.settings_markdown()"
+        "docs/settings.md kwarg table is stale: paste tracked_env.config.settings_markdown()"
     )

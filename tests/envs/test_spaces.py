@@ -25,7 +25,7 @@ from .conftest import (
     throttle_levels,
 )
 
-README = Path(__file__).resolve().parents[2] / "README.md"
+OBSERVATION_PAGE = Path(__file__).resolve().parents[2] / "docs" / "observation.md"
 LOC_KINDS = {None, "spin_out", "rollover", "road_departure", "numerical"}
 #: Observation entries the spec lists (item 3), by the table's names.
 SPEC_OBSERVATIONS = (
@@ -277,12 +277,28 @@ def test_observation_markdown_lists_every_row():
         assert [int(i) for i, _ in rows] == list(range(len(rows)))
 
 
-def test_readme_documents_the_observation_table():
-    """Issue 3 item 3: the observation table is in the env docstring *and* the README."""
-    text = README.read_text()
-    names = [n for _, n in markdown_rows(text)]
-    want = gym.make(TRACKS_ID).unwrapped.observation_names
-    assert names[: len(want)] == want, "README has no observation table matching the env"
+def _page_table(text: str, name: str) -> str:
+    m = re.search(
+        rf"<!-- observation:{name}:begin -->\n(.*?)\n<!-- observation:{name}:end -->", text, re.S
+    )
+    assert m, f"docs/observation.md must hold the {name} table between observation:{name} markers"
+    return m.group(1).strip()
+
+
+@pytest.mark.parametrize(
+    "name, env_id, kwargs",
+    [("tracks", TRACKS_ID, {}), ("gear", GEAR_ID, {"observe_friction": True})],
+)
+def test_the_observation_page_documents_the_observation_table(name, env_id, kwargs):
+    """Issue 3 item 3: the observation table is in the env docstring *and* the docs;
+    the page's tables are the generated ones, row for row, and name the env's entries."""
+    table = _page_table(OBSERVATION_PAGE.read_text(), name)
+    assert table == observation_markdown(name, **kwargs).strip(), (
+        f"docs/observation.md {name} table is stale: paste "
+        f"tracked_env.envs.docs.observation_markdown({name!r}, **{kwargs!r})"
+    )
+    names = [n for _, n in markdown_rows(table)]
+    assert names == gym.make(env_id, **kwargs).unwrapped.observation_names
 
 
 # ---------------------------------------------------------------- info
