@@ -9,38 +9,11 @@ recorded episodes).
 
 from __future__ import annotations
 
-from .evaluate import EpisodeOutcome, evaluate, run_episodes, summarise
-from .gear import GearDriver
-from .path import PathDriver
-from .random_driver import RandomDriver
+from .drivers import CLASSICAL, DRIVERS, load_driver
+from .evaluate import evaluate, run_episodes
+from .outcomes import EpisodeOutcome, summarise
 from .spec import DriverSpec, parse_spec
 from .stats import wilson_interval
-
-DRIVERS = {"path": PathDriver, "gear": GearDriver, "random": RandomDriver}
-
-#: the classical driver of each env id
-CLASSICAL = {
-    "CVRT-Corner-v0": "path",
-    "CVRT-CornerGear-v0": "gear",
-    "CVRT-Course-v0": "path",
-    "CVRT-LaneChange-v0": "path",
-}
-
-
-def load_driver(spec: str | DriverSpec, env):
-    """The driver ``spec`` names, for ``env`` (a single env, native vector env or SB3
-    VecEnv of tracked_env). Bad specs and parameters raise ``ValueError`` naming them."""
-    s = parse_spec(spec) if isinstance(spec, str) else spec
-    if s.kind == "ppo":
-        from .ppo import PPODriver
-
-        return PPODriver(env, s.path)
-    if s.kind == "replay":
-        from .human.replay import ReplayDriver
-
-        return ReplayDriver(env, s.path)
-    return DRIVERS[s.kind](env, **s.params)
-
 
 __all__ = [
     "CLASSICAL",

@@ -3,7 +3,7 @@
 Steps per second of ``model.learn`` with the shipped hyperparameters (or SB3's defaults
 for a reference env such as ``Pendulum-v1``), timed after a warm-up rollout so the
 JIT, the first resets and torch's first passes are excluded, as is building the env
-and the model. Threads as :func:`train.ppo.configure_threads` sets them.
+and the model. Threads as :func:`train.run.configure_threads` sets them.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from . import config_io
-from .ppo import configure_threads
+from .run import configure_threads
 from .settings import DEFAULT_CONFIG
 
 #: The reference: Gymnasium's Pendulum with SB3's PPO defaults (one env, n_steps 2048).

@@ -32,8 +32,8 @@ import traceback
 from pathlib import Path
 
 from . import config_io
-from .ppo import INTERRUPTED, _raise_on_sigterm, run_one
 from .report import rate_ci, timeout_cell
+from .run import INTERRUPTED, raise_on_sigterm, run_one
 from .settings import CONFIG, DEFAULT_ENV, UsageError, resolve
 
 #: Ray retries of a seed whose worker died (each retry trains from scratch)
@@ -208,7 +208,7 @@ def _on_ray(runs: dict, commands: dict, address: str | None) -> dict[int, int]:
         status[n] = code
         print(f"---- seed {n}: {commands[n]}\n{log.rstrip()}")
 
-    previous = signal.signal(signal.SIGTERM, _raise_on_sigterm)
+    previous = signal.signal(signal.SIGTERM, raise_on_sigterm)
     try:
         while refs:
             # a timeout, so that Ctrl-C and SIGTERM are handled while the runs go on

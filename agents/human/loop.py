@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import gymnasium as gym
 import numpy as np
 
-from agents.evaluate import EpisodeOutcome, limit_speed
+from agents.outcomes import EpisodeOutcome, limit_speed
 from tracked_env.rendering import Renderer
 
 from .controls import apply, make_controls

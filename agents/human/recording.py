@@ -10,7 +10,7 @@
 
 ``DIR/episode_007.json`` holds the rest: the env id and kwargs, the seed and reset
 options, the number of steps, the episode's conditions (``env.unwrapped.episode``) and
-its outcome (:class:`~agents.evaluate.EpisodeOutcome`'s fields: success, loss-of-control
+its outcome (:class:`~agents.outcomes.EpisodeOutcome`'s fields: success, loss-of-control
 kind, time, mean speed, pace, ...). The JSON is written after the arrays, so an episode
 exists once its JSON does: a kill between the two leaves only a stray ``.npz`` that the
 next run overwrites.
@@ -27,8 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-from agents.evaluate import EpisodeOutcome
 from agents.files import atomic_write_bytes, no_nan
+from agents.outcomes import EpisodeOutcome
 
 NAME = "episode_{:03d}"
 _PATTERN = re.compile(r"episode_(\d{3,})\.json$")

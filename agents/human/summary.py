@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from agents.evaluate import EpisodeOutcome, summarise
+from agents.outcomes import EpisodeOutcome, summarise
 from tracked_env.events import LOC_KINDS
 
 

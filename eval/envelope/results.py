@@ -9,7 +9,7 @@ import io
 import math
 
 from agents import wilson_interval
-from agents.evaluate import pace_stats
+from agents.outcomes import pace_stats
 from eval.loc.conditions import AXES
 
 from .bracket import classify

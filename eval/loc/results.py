@@ -13,11 +13,11 @@ import math
 import numpy as np
 
 from agents import EpisodeOutcome, wilson_interval
-from agents.evaluate import pace_stats
 from agents.files import (
     atomic_write,  # noqa: F401 (eval.loc's writer, re-exported)
     no_nan,
 )
+from agents.outcomes import pace_stats
 from tracked_env.events import LOC_KINDS
 
 from .conditions import AXES, Condition

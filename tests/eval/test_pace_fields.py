@@ -12,7 +12,8 @@ import pytest
 
 import tracked_env  # noqa: F401  (registers the ids)
 from agents import EpisodeOutcome, summarise
-from agents.evaluate import limit_speed, pace_stats, run_jobs
+from agents.evaluate import run_jobs
+from agents.outcomes import limit_speed, pace_stats
 from eval.loc.conditions import Condition
 from eval.loc.results import row, to_json
 from tracked_env.envs import CornerVectorEnv
