@@ -44,7 +44,7 @@ from tracked_env.physics import gear_table
 
 from .base import Driver
 from .limits import HUMAN_DEFAULTS, PRESETS
-from .planning import PLAN_DEFAULTS, plan, seen_curvature
+from .planning import PLAN_DEFAULTS, STEER_DEFAULTS, belt_difference, plan, seen_curvature
 
 STEER_LEFT, STEER_NONE, STEER_RIGHT = 0, 1, 2  # the fixed steer's action indices
 
@@ -64,11 +64,7 @@ class GearDriver(Driver):
             "engage": 0.3,
             "release": 0.1,
             "radius_margin": 1.0,
-            # variable steer only: the path driver's steering law (agents/path.py)
-            "yaw_gain": 1.0,
-            "lead": 2.0,
-            "slip_limit": 0.05,
-            "slip_gain": 3.0,
+            **STEER_DEFAULTS,  # variable steer only: the path driver's steering law
             **HUMAN_DEFAULTS,
         }
 
@@ -137,11 +133,7 @@ class GearDriver(Driver):
         unit's full difference at this gear and throttle, ``A 2 (n - 1) / (n + 1) f
         V_top`` (zero throttle: no difference to steer with, so full steer's sign)."""
         p, o = self.params, self.obs
-        r = o(obs, "yaw_rate")
-        beta = o(obs, "side_slip")
-        lim = p["slip_limit"]
-        r_des = np.maximum(u, 0.0) * demand + p["slip_gain"] * (beta - np.clip(beta, -lim, lim))
-        diff = self.track_width * (r_des + p["yaw_gain"] * (r_des - r))  # right - left
+        diff = belt_difference(o, obs, p, u, demand, self.track_width)  # right - left
         belts = o(obs, "track_speed_right") - o(obs, "track_speed_left")
         diff = diff + p["lead"] * (diff - belts)
         mean = level / (self.levels - 1) * self.top[gear]

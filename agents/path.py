@@ -30,7 +30,7 @@ import numpy as np
 
 from .base import Driver
 from .limits import HUMAN_DEFAULTS, PRESETS
-from .planning import PLAN_DEFAULTS, plan
+from .planning import PLAN_DEFAULTS, STEER_DEFAULTS, belt_difference, plan
 
 
 class PathDriver(Driver):
@@ -44,10 +44,7 @@ class PathDriver(Driver):
     def defaults(cls) -> dict:
         return {
             **PLAN_DEFAULTS,
-            "yaw_gain": 1.0,
-            "lead": 2.0,
-            "slip_limit": 0.05,
-            "slip_gain": 3.0,
+            **STEER_DEFAULTS,
             **HUMAN_DEFAULTS,
         }
 
@@ -62,13 +59,7 @@ class PathDriver(Driver):
     def act(self, obs: np.ndarray, noise: np.ndarray | None = None) -> np.ndarray:
         p, o = self.params, self.obs
         u, v, kappa = plan(o, obs, p)
-        r = o(obs, "yaw_rate")
-        r_des = np.maximum(u, 0.0) * kappa
-        # counter-steer a slide: beyond the slip limit, yaw away from the spin
-        beta = o(obs, "side_slip")
-        lim = p["slip_limit"]
-        r_des = r_des + p["slip_gain"] * (beta - np.clip(beta, -lim, lim))
-        diff = self.track_width * (r_des + p["yaw_gain"] * (r_des - r))  # right - left
+        diff = belt_difference(o, obs, p, u, kappa, self.track_width)  # right - left
         mean = v + p["speed_gain"] * (v - u)  # the hull can outrun the belts' mean
         target = np.stack([mean - 0.5 * diff, mean + 0.5 * diff], axis=1)
         belts = np.stack([o(obs, "track_speed_left"), o(obs, "track_speed_right")], axis=1)

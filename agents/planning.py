@@ -11,7 +11,9 @@ over the preview, never above the demanded pace.
 Steering (pure pursuit on the centreline): to come back onto the centreline at a
 lookahead ``L`` the path curvature needed is ``kappa_ref - 2 (e + L sin(psi_e)) / L^2``,
 with ``e`` the lateral error (left +) and ``psi_e`` the heading error; the yaw rate to
-ask for is ``u`` times it.
+ask for is ``u`` times it. The belt-speed difference that asks for it
+(:func:`belt_difference`): the kinematic ``B r_des`` with counter-steer past a slip
+limit and feedback on the yaw-rate error.
 """
 
 from __future__ import annotations
@@ -68,6 +70,31 @@ PLAN_DEFAULTS = {
     "min_lookahead": 4.0,
     "speed_gain": 1.0,
 }
+
+
+#: The steering law's parameters (:func:`belt_difference`), the path driver's and the gear
+#: driver's on a variable steer (the path driver's docstring gives their meaning).
+STEER_DEFAULTS = {
+    "yaw_gain": 1.0,
+    "lead": 2.0,
+    "slip_limit": 0.05,
+    "slip_gain": 3.0,
+}
+
+
+def belt_difference(
+    view, obs: np.ndarray, p: dict, u: np.ndarray, curvature: np.ndarray, track_width: float
+) -> np.ndarray:
+    """(N,) [m/s] the belt-speed difference (right - left) that follows ``curvature``
+    [1/m] at forward speed ``u`` [m/s], before the lead on the transmission lag: the
+    yaw rate ``r_des = max(u, 0) kappa``, plus ``slip_gain`` [1/s] per radian of side
+    slip beyond ``slip_limit`` [rad] (counter-steer), as ``B (r_des + yaw_gain (r_des -
+    r))`` with ``B`` the ``track_width`` [m] and ``r`` the yaw rate observed."""
+    r = view(obs, "yaw_rate")
+    beta = view(obs, "side_slip")
+    lim = p["slip_limit"]
+    r_des = np.maximum(u, 0.0) * curvature + p["slip_gain"] * (beta - np.clip(beta, -lim, lim))
+    return track_width * (r_des + p["yaw_gain"] * (r_des - r))
 
 
 def seen_curvature(view, obs: np.ndarray, p: dict) -> np.ndarray:

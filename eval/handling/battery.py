@@ -10,7 +10,9 @@ from tracked_env.actions import gear_arrays
 from tracked_env.physics import VehicleParams, gear_table
 
 from . import manoeuvres as M
+from . import tracker
 from . import verdicts as V
+from .measures import track_width
 from .runs import Setup
 
 
@@ -18,7 +20,7 @@ def arithmetic(circles: list[dict], mu: float) -> list[dict]:
     """Per gear: Table 1 (n, V_top, radius), the fixed steer's dV at top speed and its
     no-slip demand V dV / B, beside the full-steer run at top speed (belt dV, radius,
     lateral acceleration), each check with its verdict."""
-    g_acc, b = VehicleParams().hull.gravity, M.track_width()
+    g_acc, b = VehicleParams().hull.gravity, track_width()
     held = M.tightest_held_turns(circles)
     out = []
     for gear in gear_table():
@@ -53,7 +55,7 @@ def run_setup(setup: Setup) -> dict:
     """Every manoeuvre for one steering system on one friction."""
     circles = M.steady_circles(setup)
     steps, step_h = M.steer_step(setup)
-    slalom, slalom_h = M.slalom(setup)
+    slalom, slalom_h = tracker.slalom(setup)
     return {
         "steering": setup.label,
         "steer_authority": setup.steer_kwargs.get("steer_authority", 1.0),
@@ -64,7 +66,7 @@ def run_setup(setup: Setup) -> dict:
         "steer_step": steps,
         "braking_in_turn": M.braking_in_turn(setup),
         "slalom": slalom,
-        "corner": M.corner_runs(setup, M.tightest_held_turns(circles)),
+        "corner": tracker.corner_runs(setup, M.tightest_held_turns(circles)),
         "pivot": M.pivot(setup),
         "_histories": {"steer_step": step_h, "slalom": slalom_h},
     }

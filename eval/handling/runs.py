@@ -78,6 +78,17 @@ class Batch:
         self.fractions = np.asarray(steer_fractions(self.cfg), dtype=float)
         self.top, self.ratio = gear_arrays(self.cfg.third_gear_ratio)
 
+    def straight_starts(self, gears, fraction) -> tuple[np.ndarray, np.ndarray, list[dict]]:
+        """Vehicle i straight ahead in gear ``gears[i]`` (1..7) at ``fraction`` (one
+        number, or one per vehicle) of that gear's top speed: (gears (N,), entry speeds
+        (N,) [m/s], the reset options for :meth:`run`)."""
+        gear = np.asarray(gears)
+        speed = fraction * self.top[gear - 1]
+        options = [
+            {"gear": int(g), "initial_speed": float(v)} for g, v in zip(gear, speed, strict=True)
+        ]
+        return gear, speed, options
+
     def steer_index(self, fraction: np.ndarray) -> np.ndarray:
         """The steer index nearest each wanted fraction (+1 full left); a wanted fraction
         below the smallest step but above :data:`ENGAGE` of it engages that step (as a

@@ -32,28 +32,44 @@ CASES = [
 ]
 
 
-def run_case(env_id: str, driver: str, scenario: str, seed: int) -> dict[str, np.ndarray]:
-    """One episode's per-step arrays: obs (T+1, D), reward (T,), terminated (T,) and
-    the :data:`INFO_KEYS` (T+1,)."""
+def run_episode(env_id: str, driver, seed: int, keys, **kwargs) -> dict[str, np.ndarray]:
+    """One episode of ``gym.make(env_id, **kwargs)`` reset with ``seed``: per-step obs
+    (T+1, D), action, reward and terminated (T,) and the info entries ``keys`` (T+1,).
+    ``driver``: a driver spec, ``"random"`` (the action space seeded with ``seed``), or
+    a sequence of actions to replay."""
     from agents import load_driver
 
-    env = gym.make(env_id, friction=scenario)
+    env = gym.make(env_id, **kwargs)
     obs, info = env.reset(seed=seed)
     env.action_space.seed(seed)
-    pilot = None if driver == "random" else load_driver(driver, env.unwrapped)
-    rows = {"obs": [obs], "reward": [], "terminated": [], **{k: [info[k]] for k in INFO_KEYS}}
+    replay = None if isinstance(driver, str) else iter(driver)
+    pilot = None if replay is not None or driver == "random" else load_driver(driver, env.unwrapped)
+    rows = {"obs": [obs], "reward": [], "terminated": [], "action": []}
+    rows.update({k: [info[k]] for k in keys})
     done = False
     while not done:
-        action = env.action_space.sample() if pilot is None else pilot.predict(obs)[0]
+        if replay is not None:
+            action = next(replay)
+        else:
+            action = env.action_space.sample() if pilot is None else pilot.predict(obs)[0]
+        rows["action"].append(action)
         obs, reward, term, trunc, info = env.step(action)
         rows["obs"].append(obs)
         rows["reward"].append(reward)
         rows["terminated"].append(term)
-        for k in INFO_KEYS:
+        for k in keys:
             rows[k].append(info[k])
         done = term or trunc
     env.close()
     return {k: np.asarray(v) for k, v in rows.items()}
+
+
+def run_case(env_id: str, driver: str, scenario: str, seed: int) -> dict[str, np.ndarray]:
+    """One recorded case's per-step arrays: obs (T+1, D), reward (T,), terminated (T,)
+    and the :data:`INFO_KEYS` (T+1,) (the actions are not recorded)."""
+    rows = run_episode(env_id, driver, seed, INFO_KEYS, friction=scenario)
+    del rows["action"]
+    return rows
 
 
 #: a native vector env of this many path-driver vehicles, default draws (every

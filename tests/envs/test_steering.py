@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from .conftest import COURSE_ID, GEAR_ID, TRACKS_ID
+from .corner_trajectories import run_episode
 
 #: info entries compared between two runs (SI, rad), and the gear controls
 KEYS = ("x", "y", "yaw", "u", "v", "yaw_rate", "track_speed", "progress", "steer", "gear")
@@ -20,31 +21,7 @@ KEYS = ("x", "y", "yaw", "u", "v", "yaw_rate", "track_speed", "progress", "steer
 def run(env_id: str, driver, seed: int, **kwargs) -> dict[str, np.ndarray]:
     """One episode's per-step obs, action, reward, terminated and :data:`KEYS`;
     ``driver``: a driver spec, ``"random"``, or an array of actions to replay."""
-    from agents import load_driver
-
-    env = gym.make(env_id, **kwargs)
-    obs, info = env.reset(seed=seed)
-    env.action_space.seed(seed)
-    replay = None if isinstance(driver, str) else iter(driver)
-    pilot = None if replay is not None or driver == "random" else load_driver(driver, env)
-    rows = {"obs": [obs], "reward": [], "terminated": [], "action": []}
-    rows.update({k: [info[k]] for k in KEYS})
-    done = False
-    while not done:
-        if replay is not None:
-            action = next(replay)
-        else:
-            action = env.action_space.sample() if pilot is None else pilot.predict(obs)[0]
-        rows["action"].append(action)
-        obs, reward, term, trunc, info = env.step(action)
-        rows["obs"].append(obs)
-        rows["reward"].append(reward)
-        rows["terminated"].append(term)
-        for k in KEYS:
-            rows[k].append(info[k])
-        done = term or trunc
-    env.close()
-    return {k: np.asarray(v) for k, v in rows.items()}
+    return run_episode(env_id, driver, seed, KEYS, **kwargs)
 
 
 def assert_same(a: dict, b: dict) -> None:

@@ -12,12 +12,13 @@ import math
 import pytest
 
 import eval.loc.sweep as sweep_module
-from agents.evaluate import run_jobs as real_run_jobs
 from eval.envelope.bracket import bracket
 from eval.envelope.cli import main
 from eval.envelope.results import COLUMNS
 from eval.loc.conditions import Condition, episode_seed
 from eval.loc.sweep import Block
+
+from .conftest import assert_refused, interrupting_run_jobs
 
 #: 10 episodes a pace, a threshold of 0.3 (10 episodes can show a rate below 0.3: 0 of
 #: 10 has an upper bound of 0.28), and a 20 s limit
@@ -100,19 +101,8 @@ def test_a_driver_that_never_fails_is_at_least_high(tmp_path):
 
 def test_a_rerun_resumes_and_a_new_threshold_reuses_the_paces_run(tmp_path, reference, counted):
     out = tmp_path / "again"
-    seen = {"n": 0}
-
-    def interrupting(driver, env_id, jobs, env_kwargs, slots, on_outcome=None):
-        def on(j, o):
-            on_outcome(j, o)
-            seen["n"] += 1
-            if seen["n"] == 75:
-                raise KeyboardInterrupt
-
-        return real_run_jobs(driver, env_id, jobs, env_kwargs, 1, on_outcome=on)
-
     with pytest.MonkeyPatch.context() as m:
-        m.setattr(sweep_module, "run_jobs", interrupting)
+        m.setattr(sweep_module, "run_jobs", interrupting_run_jobs(75, slots=1))
         assert main([*DRIVERS, *BASE, "--out", str(out)]) == 130
     assert not (out / "envelope.csv").exists()
     done = len(list(out.rglob("blocks/*/*/*.json")))
@@ -160,15 +150,8 @@ def test_a_rerun_resumes_and_a_new_threshold_reuses_the_paces_run(tmp_path, refe
     ],
 )
 def test_bad_input_exits_2_naming_it_and_writes_nothing(tmp_path, capsys, change, word):
-    out = tmp_path / "e"
-    argv = {"--driver": ["random"], "--episodes": ["2"], "--speeds": ["4:8"]}
-    for flag, value in zip(change[::2], change[1::2], strict=True):
-        argv[flag] = [value]
-    args = [x for flag, values in argv.items() for v in values for x in (flag, v)]
-    assert main([*args, "--out", str(out), "--no-progress"]) == 2
-    err = capsys.readouterr().err
-    assert "error" in err and word in err, err
-    assert not out.exists()
+    defaults = {"--driver": "random", "--episodes": "2", "--speeds": "4:8"}
+    assert_refused(main, defaults, change, word, tmp_path / "e", capsys)
 
 
 def test_another_search_or_a_loc_sweep_is_refused_naming_it(reference, tmp_path, capsys):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from eval.handling import manoeuvres as M
+from eval.handling.measures import track_width
 from eval.handling.runs import Setup
 from tracked_env.physics import gear_table
 
@@ -23,7 +24,7 @@ def test_low_speed_circle(slow_circles):
     [P] Table 1's measured radii (1.71, 3.84, 5.33 m), within 10% (Purdy's own match
     to them is of that order). The belts run apart by 2 (n - 1)/(n + 1) x 0.2 V_top
     (0.2 x 1.678, 1.772, 1.852 m/s) to 1% (the 1 s belt lag has long settled)."""
-    b = M.track_width()
+    b = track_width()
     for c in slow_circles:
         g = gear_table()[c["gear"] - 1]
         kinematic = b * (g.steer_ratio + 1) / (2 * (g.steer_ratio - 1))

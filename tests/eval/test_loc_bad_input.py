@@ -7,6 +7,8 @@ import pytest
 
 from eval.loc.cli import main
 
+from .conftest import assert_refused
+
 
 @pytest.mark.parametrize(
     "change,word",
@@ -33,15 +35,8 @@ from eval.loc.cli import main
     ],
 )
 def test_bad_input_exits_2_naming_it_and_writes_nothing(tmp_path, capsys, change, word):
-    out = tmp_path / "loc"
-    argv = {"--driver": ["random"], "--grid": ["friction=0.3"], "--episodes": ["2"]}
-    for flag, value in zip(change[::2], change[1::2], strict=True):
-        argv[flag] = [value]
-    args = [x for flag, values in argv.items() for v in values for x in (flag, v)]
-    assert main([*args, "--out", str(out), "--no-progress"]) == 2
-    err = capsys.readouterr().err
-    assert "error" in err and word in err
-    assert not out.exists()
+    defaults = {"--driver": "random", "--grid": "friction=0.3", "--episodes": "2"}
+    assert_refused(main, defaults, change, word, tmp_path / "loc", capsys)
 
 
 def test_unknown_set_is_refused_by_the_parser(tmp_path, capsys):

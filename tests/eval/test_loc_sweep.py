@@ -12,10 +12,11 @@ import pytest
 
 import eval.loc.sweep as sweep_module
 from agents import wilson_interval
-from agents.evaluate import run_jobs as real_run_jobs
 from eval.loc.cli import main
 from eval.loc.results import COLUMNS, atomic_write
 from tracked_env.events import LOC_KINDS
+
+from .conftest import counting_run_jobs, interrupting_run_jobs
 
 #: 4 conditions, a tight corner at a brisk pace, so both outcomes occur
 GRID = ["--grid", "friction=0.2,0.8", "radius=15", "speed=8", "patch=none,corner"]
@@ -146,18 +147,7 @@ def test_interrupted_sweep_resumes_without_redoing_finished_blocks(
 
     # interrupt after 30 episodes of the first driver (a Ctrl-C inside run_jobs)
     out = tmp_path / "resumed"
-    seen = {"n": 0}
-
-    def interrupting(driver, env_id, jobs, env_kwargs, slots, on_outcome=None):
-        def on(j, o):
-            on_outcome(j, o)
-            seen["n"] += 1
-            if seen["n"] == 30:
-                raise KeyboardInterrupt
-
-        return real_run_jobs(driver, env_id, jobs, env_kwargs, slots, on_outcome=on)
-
-    monkeypatch.setattr(sweep_module, "run_jobs", interrupting)
+    monkeypatch.setattr(sweep_module, "run_jobs", interrupting_run_jobs(30))
     assert main(sweep_args(out, "--slots", "3")) == 130
     assert not (out / "results.csv").exists()
     saved = sorted(out.rglob("blocks/*/*/*.json"))
@@ -167,12 +157,7 @@ def test_interrupted_sweep_resumes_without_redoing_finished_blocks(
 
     # the same command again: only the rest is run, and the results are the same
     counted["episodes"] = 0
-
-    def counting(driver, env_id, jobs, env_kwargs, slots, on_outcome=None):
-        counted["episodes"] += len(jobs)
-        return real_run_jobs(driver, env_id, jobs, env_kwargs, slots, on_outcome=on_outcome)
-
-    monkeypatch.setattr(sweep_module, "run_jobs", counting)
+    monkeypatch.setattr(sweep_module, "run_jobs", counting_run_jobs(counted))
     assert main(sweep_args(out, "--slots", "3")) == 0
     assert counted["episodes"] == whole - done
     assert (out / "results.csv").read_bytes() == (reference / "results.csv").read_bytes()
