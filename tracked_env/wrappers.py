@@ -7,7 +7,7 @@ The policy's belt speeds are taken *relative to the demanded pace*: the env rece
 
 so an untrained policy (mean 0) drives straight at the pace instead of standing on the
 brakes. PPO on the raw belt action learned to stand still (0% success after 4M steps,
-against 88% with this action; see the README's training section). The env's action
+against 88% with this action; see docs/training.md). The env's action
 space is unchanged, ``Box(-1, 1, (2,))``; ``v_t`` is read from the raw observation
 (``target_speed``), so stack the wrapper *inside* any observation normalisation:
 

@@ -26,7 +26,7 @@ rollouts (what ``python -m train.ppo`` shows by default instead of SB3's tables)
 
 These are statistics of the *stochastic* training policy; the deterministic policy the
 final evaluation runs can differ either way (on the shipped models: about the same for
-``corner``, much worse for ``gear``, whose sampled steer duty-cycles; see the README).
+``corner``, much worse for ``gear``, whose sampled steer duty-cycles; see docs/training.md).
 """
 
 from __future__ import annotations

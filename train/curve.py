@@ -8,7 +8,7 @@ The window follows the run's length (:func:`window_for`: a twentieth of its epis
 not drawn as a ramp from the mean of its first, untrained episodes.
 
 These are the *stochastic* training episodes; the deterministic policy that
-``agents.evaluate`` drives can differ either way (the README gives both for the
+``agents.evaluate`` drives can differ either way (docs/training.md gives both for the
 shipped models).
 """
 

@@ -6,7 +6,7 @@ means. It drives :func:`make_config` (``gymnasium.make(id, **kwargs)``, the RL Z
 ``--env-kwargs``), the checks the config types run on themselves (an
 :class:`EnvConfig` built directly is checked as strictly as one built from kwargs),
 the reset options (:data:`OPTIONS`, whose bounds are the kwargs'), the env docstring
-and the README's list (:func:`settings_markdown`). A whole configuration can be passed
+and the docs' settings page (:func:`settings_markdown`). A whole configuration can be passed
 as one object, ``gymnasium.make(id, config=EnvConfig(...))``, and round-trips through
 YAML (:func:`to_yaml`, :func:`from_yaml`).
 

@@ -111,7 +111,7 @@ class RewardConfig:
     lateral: float = 0.5  # per second at the road edge: -w (e / half width)^2 dt
     loss_of_control: float = 20.0  # one-off penalty (and the finish is forfeit)
     # finish and late: chosen with PPO (4M steps, 500 evaluation episodes; the figures
-    # are in the README's shipped baselines). At 60 and 1/s the corner policy settled
+    # are in the docs' shipped baselines, docs/training.md). At 60 and 1/s the corner policy settled
     # on about 6 m/s whatever the pace (80% of the path driver's speed). At 30 and 6/s
     # it held the pace (103%), but the gear policy turned reckless (32% success at
     # 141% of the gear driver's speed). At 45 and 3/s the gear policy is the best

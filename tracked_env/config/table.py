@@ -42,7 +42,7 @@ SETTINGS: tuple[Setting, ...] = (
         None,
         CourseSpec(),
         "the course: `'open'` is unbounded flat ground, no road; presets and pieces:"
-        " the courses section of the README",
+        " the Courses page of the docs (docs/courses.md)",
     ),
     Setting(
         "layout",
