@@ -65,13 +65,13 @@ def run_task(driver: str, env_id: str, env_kwargs: dict, jobs: list, slots: int)
     kernels instead of loading them from numba's cache (0 when the cache is shared)."""
     import numba
 
-    from tracked_env.physics import kernel
+    from tracked_env.physics import batch
 
     t0 = time.perf_counter()
     outcomes = run_jobs(driver, env_id, jobs, env_kwargs, slots)
     compiled = sum(
         sum(k.stats.cache_misses.values())
-        for k in (kernel.advance_batch_parallel, kernel.advance_batch_serial)
+        for k in (batch.advance_batch_parallel, batch.advance_batch_serial)
     )
     return outcomes, {
         "pid": os.getpid(),

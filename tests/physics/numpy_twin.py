@@ -2,7 +2,7 @@
 
 Written from the paper's equations (1)-(6) as ``../shared/DESIGN.md`` section 2 writes
 them out, the state layout of :mod:`tracked_env.physics.layout` and the contracts in
-the docstrings of :func:`tracked_env.physics.kernel.rhs` and ``geometry``; not from the
+the docstrings of :func:`tracked_env.physics.rhs.rhs` and ``geometry``; not from the
 kernel's arithmetic. Where the kernel expands products by hand, this file uses
 rotation matrices, ``np.cross`` and ``np.linalg.solve``, so a transcription slip in
 either would show up as a disagreement.

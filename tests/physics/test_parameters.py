@@ -24,7 +24,7 @@ from tracked_env.physics import (
     substeps_per_step,
     validate,
 )
-from tracked_env.physics.kernel import geometry
+from tracked_env.physics.geometry import geometry
 from tracked_env.physics.parameters import STATIONS_PER_SIDE
 
 # [P] Table 1: gear, estimated max speed [m/s], steer ratio n, manufacturer's turn radius [m]

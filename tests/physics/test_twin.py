@@ -13,16 +13,10 @@ import pytest
 
 from tracked_env.physics import TrackParams, VehicleParams, paper_model
 from tracked_env.physics import layout as L
-from tracked_env.physics.kernel import (
-    AUX_BETA,
-    AUX_FH_X,
-    AUX_FH_Y,
-    N_AUX,
-    N_JSUM,
-    geometry,
-    rhs,
-)
+from tracked_env.physics.geometry import geometry
+from tracked_env.physics.layout import AUX_BETA, AUX_FH_X, AUX_FH_Y, N_AUX, N_JSUM
 from tracked_env.physics.parameters import drive_accel_limit
+from tracked_env.physics.rhs import rhs
 from tracked_env.physics.simulator import contact_forces, derivative
 
 from .numpy_twin import belt_rates, draws, twin_derivative
@@ -43,7 +37,7 @@ def assert_agrees(got, want, what: str) -> None:
 
 
 def kernel_aux(state, command, params, mu_links) -> np.ndarray:
-    """The auxiliary outputs of :func:`kernel.rhs` (side slip, horizontal force, ...)."""
+    """The auxiliary outputs of :func:`.rhs.rhs` (side slip, horizontal force, ...)."""
     dy, aux, jsum = np.empty(L.NX), np.empty(N_AUX), np.empty((2, N_JSUM))
     rhs(state, command, mu_links, params, geometry(params), dy, aux, jsum, False)
     return aux

@@ -1,4 +1,12 @@
-"""The CVR(T) six-degree-of-freedom physics: parameters, state layout, kernels, friction maps."""
+"""The CVR(T) six-degree-of-freedom physics: parameters, state layout, kernels, friction maps.
+
+The numba kernels, one job a module: :mod:`.rhs` (the equations of motion, assembled
+from :mod:`.stations`, :mod:`.coulomb`, :mod:`.run_contacts`, :mod:`.belt_rates` and
+:mod:`.rigid_body` over the contact layout of :mod:`.geometry`), :mod:`.ros2` (the
+implicit matrix and its solve), :mod:`.friction_sampling` (the map under the track) and
+:mod:`.batch` (the control step, one vehicle and a batch). :mod:`.simulator`'s
+:class:`VehicleBatch` is their one Python caller.
+"""
 
 from . import layout
 from .friction import FrictionMap, stack_maps

@@ -3,7 +3,7 @@ of the TN15X transmission ([P] Sec. 2 and Table 1: a fixed steer ratio per gear)
 an infinitely variable steer on the same vehicle (:func:`variable_steer_speeds`).
 
 The transmission lag and the drive and brake limits that act on the belts are in the
-kernel (``kernel.belt_lag_rates``, ``kernel.limit_belt_rates``); this module holds the
+kernel (:mod:`.belt_rates`); this module holds the
 law that turns a gear's mean speed and steer into the two belt commands, used by the
 gear env's action mapping (``tracked_env.actions``) and the validation manoeuvres.
 """

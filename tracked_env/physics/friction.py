@@ -1,7 +1,7 @@
 """Friction maps: the track-ground friction coefficient over the ground plane.
 
 A map is a grid of square cells in world coordinates. The kernel samples it at every
-track link's ground position every substep (:func:`.kernel.sample_friction`); a point
+track link's ground position every substep (:func:`.friction_sampling.sample_friction`); a point
 off the grid takes the value of the nearest edge cell, so a two-cell grid is an exact
 split or step over the whole plane.
 """
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .kernel import sample_friction_many
+from .friction_sampling import sample_friction_many
 from .layout import MAP_CELL, MAP_X0, MAP_Y0, NMETA
 
 #: [-] the largest friction coefficient a map accepts; dry rubber-pad tracks on

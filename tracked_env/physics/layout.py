@@ -60,6 +60,28 @@ STATION_FORCES = slice(STATION_F0, STATION_F0 + N_STATIONS)
 TRACK_SLIP = slice(SLIP_L, SLIP_R + 1)
 TRACK_MU = slice(MU_L, MU_R + 1)
 
+# ---- the kernel's work arrays (not returned): rhs's auxiliary outputs (N_AUX,)
+AUX_BETA = 0  # side slip beta of the CoM velocity in the heading frame [rad]
+AUX_FH_X = 1  # total horizontal track force, heading-forward component [N]
+AUX_FH_Y = 2  # heading-left component [N]
+AUX_UT_L = 3  # mean heading-forward velocity of the left track's links [m/s]
+AUX_UT_R = 4
+AUX_MU_L = 5  # mean friction coefficient under the left track
+AUX_MU_R = 6
+AUX_F0 = 7  # ten station forces (spring, damper and bump stop)
+AUX_BUMP0 = AUX_F0 + N_STATIONS  # ten bump-stop forces, the same order
+AUX_RUN0 = AUX_BUMP0 + N_STATIONS  # four run-contact forces, the order of RUN_F0
+N_AUX = AUX_RUN0 + N_RUN_CONTACTS
+# Index of the front (sprocket-end) and rear (idler-end) run contact of a track.
+RUN_FRONT = 0
+RUN_REAR = 1
+# Sums for the friction Jacobian (2, N_JSUM), per side: over the links, sum x^n D_xx,
+# x^n D_xy, x^n D_yy for n = 0, 1, 2 (entries 0-8, n major); then D_xx, D_xy, D_yy of
+# the front and of the rear run contact (9-11, 12-14). D = dF/ds of one point, heading
+# axes.
+N_JSUM = 15
+JSUM_RUN = 9
+
 # ---- status codes
 STATUS_OK = 0
 STATUS_NONFINITE = 1  # a state became NaN or inf

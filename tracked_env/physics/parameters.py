@@ -25,7 +25,7 @@ Parameters are grouped in small ``NamedTuple`` types of floats so they can be pa
 straight into the numba kernels. Derived quantities (static sinkage, unloaded station
 depth, station positions, kinematic turn radius) come from functions here, never from
 stored copies, so changing a base parameter cannot leave a stale derived one behind.
-Station and link positions are derived in :func:`.kernel.geometry`.
+Station and link positions are derived in :func:`.geometry.geometry`.
 """
 
 from __future__ import annotations
@@ -292,7 +292,7 @@ def paper_model(params: VehicleParams = VehicleParams()) -> VehicleParams:
 def drive_accel_limit(speed: float, drive: DriveParams, hull: HullParams) -> float:
     """a_d [m/s^2]: largest mean belt acceleration when driving at mean belt speed
     ``speed`` [m/s]: ``min(a_t, eta P / (m |V|))``, the tractive power ``eta P`` spent
-    on accelerating the hull's mass ``m`` (used by :func:`.kernel.limit_belt_rates`)."""
+    on accelerating the hull's mass ``m`` (used by :func:`.belt_rates.limit_belt_rates`)."""
     power = drive.efficiency * drive.engine_power
     if power >= drive.traction_accel * hull.mass * abs(speed):
         return drive.traction_accel

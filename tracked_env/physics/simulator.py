@@ -14,20 +14,11 @@ import numba
 import numpy as np
 
 from . import layout as L
+from .batch import advance_batch_parallel, advance_batch_serial
 from .friction import FrictionMap, fill_slot, stack_maps
-from .kernel import (
-    AUX_BUMP0,
-    AUX_F0,
-    AUX_RUN0,
-    N_AUX,
-    N_JSUM,
-    N_RUN,
-    advance_batch_parallel,
-    advance_batch_serial,
-    geometry,
-    rhs,
-)
+from .geometry import geometry
 from .parameters import VehicleParams, validate
+from .rhs import rhs
 
 #: Batches at least this large are stepped with ``prange``; smaller ones in one
 #: thread, where the thread start-up would cost more than it saves (measured with
@@ -278,7 +269,7 @@ def derivative(
     For analysis and tests; the simulator steps through :class:`VehicleBatch`.
     """
     dy, aux = _derivative_aux(state, command, params, mu)
-    return dy, aux[AUX_F0 : AUX_F0 + L.N_STATIONS].copy()
+    return dy, aux[L.AUX_F0 : L.AUX_F0 + L.N_STATIONS].copy()
 
 
 def contact_forces(
@@ -289,9 +280,9 @@ def contact_forces(
     and ``run_contact`` (4,): left front, left rear, right front, right rear."""
     _, aux = _derivative_aux(state, command, params, mu)
     return {
-        "station": aux[AUX_F0 : AUX_F0 + L.N_STATIONS].copy(),
-        "bump_stop": aux[AUX_BUMP0 : AUX_BUMP0 + L.N_STATIONS].copy(),
-        "run_contact": aux[AUX_RUN0 : AUX_RUN0 + N_RUN].copy(),
+        "station": aux[L.AUX_F0 : L.AUX_F0 + L.N_STATIONS].copy(),
+        "bump_stop": aux[L.AUX_BUMP0 : L.AUX_BUMP0 + L.N_STATIONS].copy(),
+        "run_contact": aux[L.AUX_RUN0 : L.AUX_RUN0 + L.N_RUN_CONTACTS].copy(),
     }
 
 
@@ -305,7 +296,7 @@ def _derivative_aux(state, command, params, mu):
     if y.shape != (L.NX,) or cmd.shape != (L.NU,):
         raise ValueError(f"state must be ({L.NX},) and command ({L.NU},)")
     dy = np.empty(L.NX)
-    aux = np.empty(N_AUX)
-    jsum = np.empty((2, N_JSUM))
+    aux = np.empty(L.N_AUX)
+    jsum = np.empty((2, L.N_JSUM))
     rhs(y, cmd, mu_points, params, geo, dy, aux, jsum, False)
     return dy, aux
