@@ -5,11 +5,13 @@ from :mod:`.stations`, :mod:`.coulomb`, :mod:`.run_contacts`, :mod:`.belt_rates`
 :mod:`.rigid_body` over the contact layout of :mod:`.geometry`), :mod:`.ros2` (the
 implicit matrix and its solve), :mod:`.friction_sampling` (the map under the track) and
 :mod:`.batch` (the control step, one vehicle and a batch). :mod:`.simulator`'s
-:class:`VehicleBatch` is their one Python caller.
+:class:`VehicleBatch` is their one Python caller; :func:`compile_stats` reports numba's
+compile and cache counts for them.
 """
 
 from . import layout
 from .friction import FrictionMap, stack_maps
+from .jit_stats import compile_stats
 from .parameters import (
     GEARS_TABLE_1,
     BumpStopParams,
@@ -42,6 +44,7 @@ __all__ = [
     "TrackParams",
     "VehicleBatch",
     "VehicleParams",
+    "compile_stats",
     "gear_table",
     "layout",
     "settled_state",
