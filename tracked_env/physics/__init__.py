@@ -9,6 +9,10 @@ implicit matrix and its solve), :mod:`.friction_sampling` (the map under the tra
 compile and cache counts for them.
 """
 
+# isort: off
+from . import numba_cache  # noqa: F401  first: it stamps the cache of every kernel below
+
+# isort: on
 from . import layout
 from .friction import FrictionMap, stack_maps
 from .jit_stats import compile_stats

@@ -1,0 +1,39 @@
+"""``tracked_env.physics.numba_cache``: every kernel's numba cache is stamped with the
+whole package, so an edit in any physics module recompiles the kernels that call into it
+(numba alone would keep a caller's stale code when only a callee's file changed)."""
+
+from __future__ import annotations
+
+import shutil
+
+from tracked_env.physics import numba_cache
+from tracked_env.physics.jit_stats import _kernels
+
+
+def test_every_kernel_carries_the_package_stamp():
+    """The stamping locator was installed before any kernel was defined (it is imported
+    first by the package), whatever module defines the kernel."""
+    kernels = _kernels()
+    assert len(kernels) > 10  # the package's kernels were found at all
+    for name, kernel in kernels.items():
+        locator = kernel._cache._impl.locator
+        assert isinstance(locator, numba_cache.PackageStampLocator), name
+        assert locator.get_source_stamp() == numba_cache.package_stamp(), name
+
+
+def test_the_stamp_follows_every_module(tmp_path):
+    """Editing any one module of a copy of the package changes the stamp; files that
+    are not Python sources do not."""
+    copy = tmp_path / "physics"
+    shutil.copytree(numba_cache.PACKAGE_DIR, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    base = numba_cache.sources_stamp(str(copy))
+    assert base == numba_cache.package_stamp()  # the copy is the package
+    (copy / "notes.txt").write_text("not a source")
+    assert numba_cache.sources_stamp(str(copy)) == base
+    for module in ("stations.py", "layout.py", "batch.py"):
+        path = copy / module
+        original = path.read_text()
+        path.write_text(original + "\n# an edit\n")
+        assert numba_cache.sources_stamp(str(copy)) != base, module
+        path.write_text(original)
+        assert numba_cache.sources_stamp(str(copy)) == base, module
