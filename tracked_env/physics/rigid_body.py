@@ -6,6 +6,7 @@ body axes. The paper omits its hull equations; these are the textbook ones.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from numba import njit
 
@@ -32,10 +33,46 @@ def rotation(y):
     )
 
 
+class HullLoads(NamedTuple):
+    """Running sums of the external loads on the hull, as :func:`.rhs.rhs` collects them."""
+
+    fx: float  # force, world axes [N]
+    fy: float
+    fz: float
+    mx: float  # moment about the CoM, world axes [N m]
+    my: float
+    mz: float
+    hx: float  # horizontal track force, heading-forward component [N] (for aux)
+    hy: float  # heading-left component [N]
+
+
+@njit(cache=True)
+def world_from_body(rot, bx, by, bz):
+    """The world components of the body-axes vector (bx, by, bz): R b, ``rot`` from
+    :func:`rotation`."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    return (
+        r00 * bx + r01 * by + r02 * bz,
+        r10 * bx + r11 * by + r12 * bz,
+        r20 * bx + r21 * by + r22 * bz,
+    )
+
+
+@njit(cache=True)
+def body_from_world(rot, wx, wy, wz):
+    """The body-axes components of the world vector (wx, wy, wz): R^T w."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
+    return (
+        r00 * wx + r10 * wy + r20 * wz,
+        r01 * wx + r11 * wy + r21 * wz,
+        r02 * wx + r12 * wy + r22 * wz,
+    )
+
+
 @njit(cache=True)
 def euler_kinematics(y, vw0, vw1, vw2, dy):
-    """Position rates (world velocity of the CoM) and ZYX Euler-angle rates from the
-    body rates (p, q, r), into ``dy``."""
+    """[P] Sec. 2.1 kinematics: the position rates (the world velocity of the CoM
+    ``vw``) and the ZYX Euler-angle rates from the body rates (p, q, r), into ``dy``."""
     p, q, r = y[P], y[Q], y[R]
     sph, cph = math.sin(y[PHI]), math.cos(y[PHI])
     sth, cth = math.sin(y[THETA]), math.cos(y[THETA])
@@ -50,8 +87,9 @@ def euler_kinematics(y, vw0, vw1, vw2, dy):
 
 @njit(cache=True)
 def newton_euler(y, fbx, fby, fbz, mbx, mby, mbz, hull, dy):
-    """Newton-Euler in body axes, ``m (v' + w x v) = F``, ``I w' + w x I w = M``, for
-    the force and moment (body axes, about the CoM) given; into ``dy``."""
+    """[P] Sec. 2.1 dynamics: Newton-Euler in body axes, ``m (v' + w x v) = F``,
+    ``I w' + w x I w = M`` (principal axes), for the force and moment (body axes, about
+    the CoM) given; the velocity rates into ``dy``."""
     m = hull.mass
     u, v, w = y[U], y[V], y[W]
     p, q, r = y[P], y[Q], y[R]
