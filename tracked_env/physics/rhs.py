@@ -11,9 +11,9 @@ equations are written out in ``../shared/DESIGN.md`` section 2):
   velocity of the hull point at its ground contact less the belt speed, eq. (2); the
   Coulomb friction opposes the link's *total* sliding velocity, eqs. (3)-(4), with the
   singularity at zero slip regularised: ``F = -mu F_zl s / sqrt(|s|^2 + eps^2)``
-  (:mod:`.track_links`, :mod:`.coulomb`);
+  (:mod:`.coulomb`);
 - friction and normal forces act at the ground contact points, so they produce roll,
-  pitch and yaw moments, eq. (6) (:func:`.track_links.track_load`);
+  pitch and yaw moments, eq. (6) (:mod:`.track_links`);
 - transmission: a first-order lag from commanded to actual belt speed, each track
   (:mod:`.belt_rates`).
 
@@ -34,14 +34,18 @@ import math
 from numba import njit
 
 from .belt_rates import belt_lag_rates, limit_belt_rates
+from .coulomb import coulomb_friction, coulomb_jacobian
 from .layout import (
     AUX_BETA,
+    AUX_BUMP0,
     AUX_F0,
     AUX_FH_X,
     AUX_FH_Y,
     AUX_MU_L,
+    AUX_RUN0,
     AUX_UT_L,
     BELT_L,
+    JSUM_RUN,
     PSI,
     P,
     Q,
@@ -60,9 +64,9 @@ from .rigid_body import (
     rotation,
     world_from_body,
 )
-from .run_contacts import run_contact_loads
-from .stations import station_loads
-from .track_links import link_friction_sums, link_sliding_line, track_load
+from .run_contacts import run_contact_load
+from .stations import station_load
+from .track_links import link_sliding_line, track_load
 
 
 @njit(cache=True)
@@ -73,41 +77,92 @@ def rhs(y, cmd, mu, params, geo, dy, aux, jsum, want_jac):
     run contacts (:func:`.friction_sampling.sample_point_friction`); ``params``: a
     VehicleParams; ``geo``: its :func:`.geometry.geometry`. Writes the auxiliary outputs
     ``aux`` (N_AUX,) and, if ``want_jac``, the per-side friction Jacobian sums ``jsum``
-    (2, N_JSUM).
+    (2, N_JSUM). The loops over arrays are all here: the helpers take scalars only,
+    since numba reference-counts every array a jitted function is passed.
     """
     hull, susp, track = params.hull, params.suspension, params.track
+    xs_station, c_station, xs_link, depth = geo.xs_station, geo.c_station, geo.xs_link, geo.depth
+    xs_run, depth_run = geo.xs_run, geo.depth_run
+    ns = track.links_per_station
+    n_links = xs_link.shape[0]
+    eps2 = track.friction_eps * track.friction_eps
     rot = rotation(y)
     sps, cps = math.sin(y[PSI]), math.cos(y[PSI])
     vw = world_from_body(rot, y[U], y[V], y[W])  # CoM velocity, world
     ww = world_from_body(rot, y[P], y[Q], y[R])  # angular velocity, world
     zc = y[Z]
     cz = -zc  # contact points lie on the ground: z offset from the CoM
-    eps2 = track.friction_eps * track.friction_eps
-    n_links = geo.xs_link.shape[0]
     load = HullLoads(0.0, 0.0, -hull.mass * hull.gravity, 0.0, 0.0, 0.0, 0.0, 0.0)  # gravity
     for side in range(2):
         ys = 0.5 * susp.track_width if side == 0 else -0.5 * susp.track_width
         belt = y[BELT_L + side]
-        first = AUX_F0 + side * STATIONS_PER_SIDE
-        # eq. (1) and the bump stops: the station forces, vertical at the stations
-        load = station_loads(side, ys, zc, rot, vw[2], ww[0], ww[1], params, geo, aux, load)
+        s0 = side * STATIONS_PER_SIDE
+
+        # eq. (1) and the bump stops: each station's force, vertical at the station
+        for i in range(STATIONS_PER_SIDE):
+            load, f_s, f_b = station_load(
+                xs_station[i], ys, c_station[s0 + i], susp.stiffness, params.bump_stop,
+                depth, zc, rot, vw[2], ww[0], ww[1], load,
+            )  # fmt: skip
+            aux[AUX_BUMP0 + s0 + i] = f_b
+            aux[AUX_F0 + s0 + i] = f_s
+
         # eq. (2): the links' sliding velocities, linear in the link's body x; the link at
         # x = 0 touches the ground at (ax, ay, cz) from the CoM
-        ax = rot[1] * ys - rot[2] * geo.depth
-        ay = rot[4] * ys - rot[5] * geo.depth
+        ax = rot[1] * ys - rot[2] * depth
+        ay = rot[4] * ys - rot[5] * depth
         ut0, us0, dus, vs0, dvs = link_sliding_line(vw, ww, rot, cz, ax, ay, belt, sps, cps)
-        # eqs. (5), (3)-(4): each link's friction under its share of its station's force
-        sfx, sfy, sxfx, sxfy, mu_sum = link_friction_sums(
-            us0, dus, vs0, dvs, aux[first : first + STATIONS_PER_SIDE],
-            track.links_per_station, mu[side], geo.xs_link, eps2, want_jac, jsum[side],
-        )  # fmt: skip
+
+        # eqs. (5), (3)-(4): each link's Coulomb friction under its share of its station's
+        # force; summed, heading axes, for eq. (6), and the Jacobian sums x^n D (N_JSUM)
+        sfx = sfy = sxfx = sxfy = 0.0  # F_x, F_y, x F_x, x F_y
+        j0 = j1 = j2 = j3 = j4 = j5 = j6 = j7 = j8 = 0.0
+        mu_sum = 0.0
+        for i in range(STATIONS_PER_SIDE):
+            f_link = aux[AUX_F0 + s0 + i] / ns  # eq. (5)
+            for j in range(ns):
+                k = i * ns + j
+                xl = xs_link[k]
+                us = us0 + xl * dus
+                vs = vs0 + xl * dvs
+                mu_k = mu[side, k]
+                mu_sum += mu_k
+                fx, fy, g, rho = coulomb_friction(us, vs, mu_k * f_link, eps2)
+                sfx += fx
+                sfy += fy
+                sxfx += xl * fx
+                sxfy += xl * fy
+                if want_jac:
+                    dxx, dxy, dyy = coulomb_jacobian(us, vs, g, rho)
+                    x2 = xl * xl
+                    j0 += dxx
+                    j1 += dxy
+                    j2 += dyy
+                    j3 += xl * dxx
+                    j4 += xl * dxy
+                    j5 += xl * dyy
+                    j6 += x2 * dxx
+                    j7 += x2 * dxy
+                    j8 += x2 * dyy
+        if want_jac:
+            sums = (j0, j1, j2, j3, j4, j5, j6, j7, j8)
+            for e in range(JSUM_RUN):
+                jsum[side, e] = sums[e]
+
         # eq. (6), in 3-D: the track's force and its moment about the CoM
         load = track_load(load, sfx, sfy, sxfx, sxfy, ax, ay, cz, rot, sps, cps)
+
         # extension: the run contacts at the sprocket and idler ends, friction like a link
-        load = run_contact_loads(
-            side, ys, belt, zc, rot, vw, ww, sps, cps, mu[side], params, geo, aux,
-            jsum[side], want_jac, load,
-        )  # fmt: skip
+        for c in range(2):
+            load, f_r, dxx, dxy, dyy = run_contact_load(
+                xs_run[c], depth_run[c], ys, belt, zc, rot, vw, ww, sps, cps,
+                mu[side, n_links + c], params.run_contact, eps2, want_jac, load,
+            )  # fmt: skip
+            aux[AUX_RUN0 + 2 * side + c] = f_r
+            if want_jac:
+                jsum[side, JSUM_RUN + 3 * c] = dxx
+                jsum[side, JSUM_RUN + 3 * c + 1] = dxy
+                jsum[side, JSUM_RUN + 3 * c + 2] = dyy
         aux[AUX_UT_L + side] = ut0  # links are symmetric about xl = 0
         aux[AUX_MU_L + side] = mu_sum / n_links
 

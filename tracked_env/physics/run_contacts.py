@@ -7,7 +7,6 @@ from __future__ import annotations
 from numba import njit
 
 from .coulomb import coulomb_friction, coulomb_jacobian
-from .layout import AUX_RUN0, JSUM_RUN, N_JSUM
 from .rigid_body import HullLoads
 
 
@@ -22,60 +21,48 @@ def run_contact_force(depth, depth_rate, rc):
     return f if f > 0.0 else 0.0
 
 
-@njit(cache=True)
-def run_contact_loads(
-    side, ys, belt, zc, rot, vw, ww, sps, cps, mu, params, geo, aux, jrow, want_jac, load
-):
-    """Extension: the front and rear run contacts of track ``side`` (0 left, at body y
-    = ``ys`` [m]) with belt speed ``belt`` [m/s], for the CoM at height ``zc`` [m],
-    attitude ``rot``, world velocity ``vw`` and angular velocity ``ww``, heading
-    ``sps``, ``cps`` = sin, cos psi.
+@njit(cache=True, inline="always")  # LLVM would not inline it: a call costs more
+def run_contact_load(xr, dr, ys, belt, zc, rot, vw, ww, sps, cps, mu, rc, eps2, want_jac, load):
+    """Extension: the run contact at body (``xr``, ``ys``) [m], ``dr`` [m] below the CoM,
+    of a track whose belt runs at ``belt`` [m/s], for the CoM at height ``zc`` [m],
+    attitude ``rot``, world velocity ``vw`` [m/s] and angular velocity ``ww`` [rad/s],
+    heading ``sps``, ``cps`` = sin, cos psi.
 
-    Each one's force (:func:`run_contact_force`) acts vertically at its point's
-    horizontal position; its friction, eqs. (2)-(4) as for a link under ``mu``
-    (n_links + 2,) at the end, at the ground below it. Writes the forces into ``aux``
-    (``AUX_RUN0``) and, if ``want_jac``, their friction Jacobians into ``jrow``
-    (N_JSUM,) from ``JSUM_RUN`` (zero out of contact); returns ``load`` plus theirs.
+    Its force (:func:`run_contact_force`) acts vertically at the point's horizontal
+    position; its friction at the ground below it slides like a link's, eqs. (2)-(4),
+    under friction ``mu`` regularised by ``eps2`` = eps^2 [m^2/s^2]. Returns ``load``
+    (:class:`.rigid_body.HullLoads`) plus both, the force [N], and if ``want_jac`` the
+    friction's Jacobian (D_xx, D_xy, D_yy) (zeros out of contact or if not wanted).
     """
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     vw0, vw1, vw2 = vw
     ww0, ww1, ww2 = ww
-    rc, eps2 = params.run_contact, params.track.friction_eps * params.track.friction_eps
-    n_links = geo.xs_link.shape[0]
-    cz = -zc  # the ground points' z offset from the CoM
-    fx_w, fy_w, fz_w, mx_w, my_w, mz_w, fh_x, fh_y = load
+    cz = -zc  # the ground point's z offset from the CoM
+    rx = r00 * xr + r01 * ys - r02 * dr
+    ry = r10 * xr + r11 * ys - r12 * dr
+    rz = r20 * xr + r21 * ys - r22 * dr
+    f_r = run_contact_force(-(zc + rz), -(vw2 + ww0 * ry - ww1 * rx), rc)
+    if f_r == 0.0:
+        return load, 0.0, 0.0, 0.0, 0.0
+    vx = vw0 + ww1 * cz - ww2 * ry  # ground point (rx, ry, cz): v + w x r
+    vy = vw1 + ww2 * rx - ww0 * cz
+    us = vx * cps + vy * sps - belt  # eq. (2)
+    vs = -vx * sps + vy * cps
+    fx, fy, g, rho = coulomb_friction(us, vs, mu * f_r, eps2)
+    fwx = fx * cps - fy * sps
+    fwy = fx * sps + fy * cps
+    dxx = dxy = dyy = 0.0
     if want_jac:
-        for e in range(JSUM_RUN, N_JSUM):
-            jrow[e] = 0.0
-    for c in range(2):
-        xr, dr = geo.xs_run[c], geo.depth_run[c]
-        rx = r00 * xr + r01 * ys - r02 * dr
-        ry = r10 * xr + r11 * ys - r12 * dr
-        rz = r20 * xr + r21 * ys - r22 * dr
-        f_r = run_contact_force(-(zc + rz), -(vw2 + ww0 * ry - ww1 * rx), rc)
-        aux[AUX_RUN0 + 2 * side + c] = f_r
-        if f_r == 0.0:
-            continue
-        fz_w += f_r
-        mx_w += ry * f_r
-        my_w -= rx * f_r
-        vx = vw0 + ww1 * cz - ww2 * ry  # ground point (rx, ry, cz): v + w x r
-        vy = vw1 + ww2 * rx - ww0 * cz
-        us = vx * cps + vy * sps - belt  # eq. (2)
-        vs = -vx * sps + vy * cps
-        fx, fy, g, rho = coulomb_friction(us, vs, mu[n_links + c] * f_r, eps2)
-        fwx = fx * cps - fy * sps
-        fwy = fx * sps + fy * cps
-        fh_x += fx
-        fh_y += fy
-        fx_w += fwx
-        fy_w += fwy
-        mx_w -= cz * fwy
-        my_w += cz * fwx
-        mz_w += rx * fwy - ry * fwx
-        if want_jac:
-            dxx, dxy, dyy = coulomb_jacobian(us, vs, g, rho)
-            jrow[JSUM_RUN + 3 * c] = dxx
-            jrow[JSUM_RUN + 3 * c + 1] = dxy
-            jrow[JSUM_RUN + 3 * c + 2] = dyy
-    return HullLoads(fx_w, fy_w, fz_w, mx_w, my_w, mz_w, fh_x, fh_y)
+        dxx, dxy, dyy = coulomb_jacobian(us, vs, g, rho)
+    # the vertical force and the friction, world axes, and their moments r x F
+    load = HullLoads(
+        load.fx + fwx,
+        load.fy + fwy,
+        load.fz + f_r,
+        load.mx + ry * f_r - cz * fwy,
+        load.my - rx * f_r + cz * fwx,
+        load.mz + (rx * fwy - ry * fwx),
+        load.hx + fx,
+        load.hy + fy,
+    )
+    return load, f_r, dxx, dxy, dyy

@@ -5,8 +5,6 @@ from __future__ import annotations
 
 from numba import njit
 
-from .layout import AUX_BUMP0, AUX_F0
-from .parameters import STATIONS_PER_SIDE
 from .rigid_body import HullLoads
 
 
@@ -33,34 +31,29 @@ def bump_stop_force(comp, comp_rate, bs):
 
 
 @njit(cache=True)
-def station_loads(side, ys, zc, rot, vw2, ww0, ww1, params, geo, aux, load):
-    """Eq. (1) with the bump stops at the stations of track ``side`` (0 left, at body
-    y = ``ys`` [m]), for the CoM at height ``zc`` [m], attitude ``rot``
+def station_load(xi, ys, damping, stiffness, bs, depth, zc, rot, vw2, ww0, ww1, load):
+    """Eq. (1) with the bump stop at the station at body (``xi``, ``ys``) [m] (damping
+    [N s/m], spring ``stiffness`` [N/m], bump stop ``bs``), its unloaded contact point
+    ``depth`` [m] below the CoM, for the CoM at height ``zc`` [m], attitude ``rot``
     (:func:`.rigid_body.rotation`), world vertical velocity ``vw2`` [m/s] and world
     roll and pitch rates ``ww0``, ``ww1`` [rad/s].
 
-    A station's compression is the depth of its unloaded contact point below the
-    ground. Writes each station's force (``AUX_F0``, spring, damper and bump stop) and
-    its bump-stop part (``AUX_BUMP0``) into ``aux`` and returns ``load``
-    (:class:`.rigid_body.HullLoads`) plus each force, vertical at the station's point.
+    The compression is the depth of the unloaded contact point below the ground.
+    Returns ``load`` (:class:`.rigid_body.HullLoads`) plus the station's force, vertical
+    at the point; that force [N] (spring, damper and bump stop); and its bump-stop part.
     """
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
-    k_s, depth, bs = params.suspension.stiffness, geo.depth, params.bump_stop
-    fz, mx, my = load.fz, load.mx, load.my
-    for i in range(STATIONS_PER_SIDE):
-        xi = geo.xs_station[i]
-        rx = r00 * xi + r01 * ys - r02 * depth
-        ry = r10 * xi + r11 * ys - r12 * depth
-        rz = r20 * xi + r21 * ys - r22 * depth
-        comp = -(zc + rz)
-        comp_rate = -(vw2 + ww0 * ry - ww1 * rx)
-        s = side * STATIONS_PER_SIDE + i
-        f_s = station_force(comp, comp_rate, k_s, geo.c_station[s])
-        f_b = bump_stop_force(comp, comp_rate, bs)
-        aux[AUX_BUMP0 + s] = f_b
-        f_s += f_b
-        aux[AUX_F0 + s] = f_s
-        fz += f_s
-        mx += ry * f_s  # vertical force at (rx, ry, cz): r x F
-        my -= rx * f_s
-    return HullLoads(load.fx, load.fy, fz, mx, my, load.mz, load.hx, load.hy)
+    rx = r00 * xi + r01 * ys - r02 * depth
+    ry = r10 * xi + r11 * ys - r12 * depth
+    rz = r20 * xi + r21 * ys - r22 * depth
+    comp = -(zc + rz)
+    comp_rate = -(vw2 + ww0 * ry - ww1 * rx)
+    f_s = station_force(comp, comp_rate, stiffness, damping)
+    f_b = bump_stop_force(comp, comp_rate, bs)
+    f_s += f_b
+    # vertical force at (rx, ry, cz): r x F
+    load = HullLoads(
+        load.fx, load.fy, load.fz + f_s, load.mx + ry * f_s, load.my - rx * f_s, load.mz,
+        load.hx, load.hy,
+    )  # fmt: skip
+    return load, f_s, f_b
