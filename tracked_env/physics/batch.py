@@ -59,7 +59,8 @@ from .layout import (
     W,
 )
 from .parameters import STATIONS_PER_SIDE, VehicleParams
-from .rhs import rhs
+from .rhs import rhs_with_attitude
+from .rigid_body import attitude
 from .ros2 import ROS2_GAMMA, assemble_matrix, cholesky_inplace, implicit_solve
 
 #: [m/s] below this belt and track speed the track slip ratio is taken over this
@@ -159,19 +160,20 @@ def advance_one(y, cmd, n_sub, params, geo, grid, meta, out):
     if status == STATUS_OK:
         for _ in range(n_sub):
             sample_point_friction(y, grid, meta, susp, geo, mu)
-            rhs(y, cmd, mu, params, geo, k1, aux, jsum, True)
+            att = attitude(y)
+            rhs_with_attitude(y, att, cmd, mu, params, geo, k1, aux, jsum, True)
             peak_beta = max(peak_beta, abs(aux[AUX_BETA]))
             peak_roll = max(peak_roll, abs(y[PHI]))
             peak_pitch = max(peak_pitch, abs(y[THETA]))
             min_load = min(min_load, side_loads_min(aux))
             peak_run = max(peak_run, largest(aux, AUX_RUN0, N_RUN_CONTACTS))
             peak_bump = max(peak_bump, largest(aux, AUX_BUMP0, N_STATIONS))
-            assemble_matrix(jsum, y, params, geo, gh, amat, amaps)
+            assemble_matrix(jsum, y, att, params, geo, gh, amat, amaps)
             cholesky_inplace(amat)
             implicit_solve(k1, amat, hull)
             for i in range(NX):
                 y2[i] = y[i] + h * k1[i]
-            rhs(y2, cmd, mu, params, geo, k2, aux, jsum, False)
+            rhs_with_attitude(y2, attitude(y2), cmd, mu, params, geo, k2, aux, jsum, False)
             for i in range(NX):
                 k2[i] -= 2.0 * k1[i]
             implicit_solve(k2, amat, hull)
@@ -184,7 +186,7 @@ def advance_one(y, cmd, n_sub, params, geo, grid, meta, out):
                 y[i] = y2[i]
     # outputs from the final (last good) state, on the friction under it now
     sample_point_friction(y, grid, meta, susp, geo, mu)
-    rhs(y, cmd, mu, params, geo, k1, aux, jsum, False)
+    rhs_with_attitude(y, attitude(y), cmd, mu, params, geo, k1, aux, jsum, False)
     write_outputs(y, aux, hull, out)
     out[PEAK_SIDE_SLIP] = max(peak_beta, abs(aux[AUX_BETA]))
     out[PEAK_ROLL] = max(peak_roll, abs(y[PHI]))

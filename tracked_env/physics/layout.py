@@ -27,6 +27,7 @@ NX = 14
 POSITION = slice(X, Z + 1)
 ANGLES = slice(PHI, PSI + 1)
 VELOCITY = slice(U, R + 1)  # the six body velocities, the implicit block
+N_VELOCITY = R + 1 - U  # their count: the size of the ROS2 matrix
 BELTS = slice(BELT_L, BELT_R + 1)
 
 # ---- command (N, NU)

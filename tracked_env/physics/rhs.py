@@ -46,7 +46,6 @@ from .layout import (
     AUX_UT_L,
     BELT_L,
     JSUM_RUN,
-    PSI,
     P,
     Q,
     R,
@@ -58,10 +57,11 @@ from .layout import (
 from .parameters import STATIONS_PER_SIDE
 from .rigid_body import (
     HullLoads,
+    attitude,
     body_from_world,
     euler_kinematics,
     newton_euler,
-    rotation,
+    rotation_matrix,
     world_from_body,
 )
 from .run_contacts import run_contact_load
@@ -71,7 +71,15 @@ from .track_links import link_sliding_line, track_load
 
 @njit(cache=True)
 def rhs(y, cmd, mu, params, geo, dy, aux, jsum, want_jac):
-    """Time derivative ``dy`` (NX,) of state ``y`` under belt commands ``cmd`` (2,) [m/s].
+    """Time derivative ``dy`` (NX,) of state ``y`` under belt commands ``cmd`` (2,) [m/s]:
+    :func:`rhs_with_attitude` at the attitude of ``y``."""
+    rhs_with_attitude(y, attitude(y), cmd, mu, params, geo, dy, aux, jsum, want_jac)
+
+
+@njit(cache=True)
+def rhs_with_attitude(y, att, cmd, mu, params, geo, dy, aux, jsum, want_jac):
+    """Time derivative ``dy`` (NX,) of state ``y``, whose :func:`.rigid_body.attitude` is
+    ``att``, under belt commands ``cmd`` (2,) [m/s].
 
     ``mu`` (2, n_links + 2): friction under each link, then under the front and rear
     run contacts (:func:`.friction_sampling.sample_point_friction`); ``params``: a
@@ -86,8 +94,8 @@ def rhs(y, cmd, mu, params, geo, dy, aux, jsum, want_jac):
     ns = track.links_per_station
     n_links = xs_link.shape[0]
     eps2 = track.friction_eps * track.friction_eps
-    rot = rotation(y)
-    sps, cps = math.sin(y[PSI]), math.cos(y[PSI])
+    rot = rotation_matrix(att)
+    sps, cps = att.sps, att.cps
     vw = world_from_body(rot, y[U], y[V], y[W])  # CoM velocity, world
     ww = world_from_body(rot, y[P], y[Q], y[R])  # angular velocity, world
     zc = y[Z]
@@ -170,7 +178,7 @@ def rhs(y, cmd, mu, params, geo, dy, aux, jsum, want_jac):
     # its kinematics
     fbx, fby, fbz = body_from_world(rot, load.fx, load.fy, load.fz)
     mbx, mby, mbz = body_from_world(rot, load.mx, load.my, load.mz)
-    euler_kinematics(y, vw[0], vw[1], vw[2], dy)
+    euler_kinematics(y, att, vw[0], vw[1], vw[2], dy)
     newton_euler(y, fbx, fby, fbz, mbx, mby, mbz, hull, dy)
     # [P] Sec. 2: the transmission's lag on each belt, then the drive and brake limits
     a_l, a_r = belt_lag_rates(y, cmd, track)

@@ -13,13 +13,43 @@ from numba import njit
 from .layout import PHI, PSI, THETA, P, Q, R, U, V, W, X, Y, Z
 
 
+class Attitude(NamedTuple):
+    """The sines and cosines of a state's ZYX Euler angles (from :func:`attitude`), which
+    its rotation and Euler-angle rates are built from: taken once per state, since the
+    kernel's calls between them keep the compiler from sharing them."""
+
+    sph: float  # sin, cos of roll phi
+    cph: float
+    sth: float  # of pitch theta
+    cth: float
+    sps: float  # of yaw psi
+    cps: float
+
+
+@njit(cache=True)
+def attitude(y):
+    """The :class:`Attitude` of state ``y``."""
+    return Attitude(
+        math.sin(y[PHI]),
+        math.cos(y[PHI]),
+        math.sin(y[THETA]),
+        math.cos(y[THETA]),
+        math.sin(y[PSI]),
+        math.cos(y[PSI]),
+    )
+
+
 @njit(cache=True)
 def rotation(y):
     """Body -> world rotation matrix R = Rz(psi) Ry(theta) Rx(phi) of state ``y``, row
     by row: (r00, r01, r02, r10, r11, r12, r20, r21, r22)."""
-    sph, cph = math.sin(y[PHI]), math.cos(y[PHI])
-    sth, cth = math.sin(y[THETA]), math.cos(y[THETA])
-    sps, cps = math.sin(y[PSI]), math.cos(y[PSI])
+    return rotation_matrix(attitude(y))
+
+
+@njit(cache=True)
+def rotation_matrix(att):
+    """:func:`rotation` from an :class:`Attitude`."""
+    sph, cph, sth, cth, sps, cps = att
     return (
         cps * cth,
         cps * sth * sph - sps * cph,
@@ -70,12 +100,12 @@ def body_from_world(rot, wx, wy, wz):
 
 
 @njit(cache=True)
-def euler_kinematics(y, vw0, vw1, vw2, dy):
+def euler_kinematics(y, att, vw0, vw1, vw2, dy):
     """[P] Sec. 2.1 kinematics: the position rates (the world velocity of the CoM
-    ``vw``) and the ZYX Euler-angle rates from the body rates (p, q, r), into ``dy``."""
+    ``vw``) and the ZYX Euler-angle rates from the body rates (p, q, r) at the attitude
+    ``att`` (:class:`Attitude`) of ``y``, into ``dy``."""
     p, q, r = y[P], y[Q], y[R]
-    sph, cph = math.sin(y[PHI]), math.cos(y[PHI])
-    sth, cth = math.sin(y[THETA]), math.cos(y[THETA])
+    sph, cph, sth, cth = att.sph, att.cph, att.sth, att.cth
     dy[X] = vw0
     dy[Y] = vw1
     dy[Z] = vw2
