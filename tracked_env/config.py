@@ -409,6 +409,13 @@ SETTINGS: tuple[Setting, ...] = (
         Number(0.05, 10.0, "m"),
         "friction-map resolution of non-uniform scenarios",
     ),
+    Setting(
+        "friction_memory_mb",
+        "friction",
+        "memory_mb",
+        Number(0.0, 1e6, "MB", open_lo=True),
+        "most memory one vehicle's friction map may take; a map that needs more is refused",
+    ),
     # events
     Setting(
         "spin_out_side_slip",
@@ -707,6 +714,9 @@ class FrictionConfig:
     mu: Range = (0.15, 0.9)  # [-] base (road) friction: wet to dry
     low_mu: Range = (0.1, 0.3)  # [-] the patch, the slippery verge, the wet side of a step
     cell: float = 1.0  # [m] friction-map resolution of non-uniform scenarios (kwarg friction_cell)
+    # [MB] most memory (1e6 bytes) one vehicle's friction map may take (kwarg
+    # friction_memory_mb): generous, as the corner at the finest cell, 0.05 m, takes ~1.
+    memory_mb: float = 64.0
 
     def __post_init__(self) -> None:
         scenarios = tuple(self.scenarios)

@@ -24,16 +24,8 @@ from functools import lru_cache
 import numpy as np
 
 from .config import FrictionConfig
-from .course import (
-    FIELD_LEFT,
-    FIELD_RIGHT,
-    FIELD_S_BAND,
-    centreline_bounds,
-    corners_of,
-    course_length,
-    friction_grids,
-    half_span,
-)
+from .course import centreline_bounds, corners_of, course_length, half_span
+from .friction_fields import FIELD_LEFT, FIELD_RIGHT, FIELD_S_BAND, fill_fields, plan_fields
 from .physics import FrictionMap
 
 #: [m] friction-map margin beyond the road edge on each side. Road departure ends an
@@ -100,7 +92,7 @@ def friction_maps(
         if courses is None:
             out[j] = (_open_ground(scenario, mu, low, u, desc), desc)
             continue
-        fields.append((j, _course_field(scenario, mu, low, u, courses[j], desc), cfg.cell))
+        fields.append((j, _course_field(scenario, mu, low, u, courses[j], desc), cfg))
         out[j] = desc
     if fields:
         _course_maps(fields, courses, out)
@@ -108,7 +100,7 @@ def friction_maps(
 
 
 def _course_field(scenario: str, mu: float, low: float, u: np.ndarray, course, desc: dict):
-    """(kind, lo, hi, mu_in, mu_out) of :func:`~tracked_env.course.friction_grids`: the
+    """(kind, lo, hi, mu_in, mu_out) of :mod:`~tracked_env.friction_fields`: the
     scenario's friction over the course frame; its numbers go into ``desc``. A patch or
     a step is placed on one of the course's corners (curved sections), chosen by the
     third uniform (the corner course has one); a course with none places them on its
@@ -141,27 +133,39 @@ def _course_field(scenario: str, mu: float, low: float, u: np.ndarray, course, d
 def _course_maps(fields: list, courses: np.ndarray, out: list) -> None:
     """Lay out a grid over each course and its margins (cells of ``cell`` from the
     corner, as ``FrictionMap.from_function`` does), sample every grid's field at its
-    cell centres in one call, and fill ``out[j]`` with (map, description)."""
+    cell centres in one call per pass (:mod:`~tracked_env.friction_fields`), and fill
+    ``out[j]`` with (map, description). A map that would need more memory than its
+    configuration's ``memory_mb`` is refused before its tiles are allocated."""
     idx = [j for j, _, _ in fields]
-    cell = np.array([c for _, _, c in fields], dtype=np.float64)
+    cfgs = [c for _, _, c in fields]
+    cell = np.array([c.cell for c in cfgs], dtype=np.float64)
     step = 2.0  # [m] centreline sampling for the extent; the pad covers the sag between
     lower, upper = centreline_bounds(courses[idx], step)
     pad = (np.array([half_span(c) for c in courses[idx]]) + MAP_MARGIN + step)[:, None]
     lower, upper = lower - pad, upper + pad
     nx = np.array([max(1, math.ceil(n)) for n in (upper[:, 0] - lower[:, 0]) / cell])
     ny = np.array([max(1, math.ceil(n)) for n in (upper[:, 1] - lower[:, 1]) / cell])
-    offset = np.concatenate([[0], np.cumsum(nx * ny)])
     kind, lo, hi, mu_in, mu_out = (
         np.array(v) for v in zip(*(f for _, f, _ in fields), strict=True)
     )
-    mu = np.empty(offset[-1])
-    friction_grids(
-        courses[idx], lower[:, 0], lower[:, 1], nx, ny, cell, offset[:-1],
-        kind.astype(np.int64), lo, hi, mu_in, mu_out, mu,
-    )  # fmt: skip
-    for m, j in enumerate(idx):
-        grid = mu[offset[m] : offset[m + 1]].reshape(ny[m], nx[m])
-        out[j] = (FrictionMap(grid, x0=lower[m, 0], y0=lower[m, 1], cell=cell[m]), out[j])
+    plan = plan_fields(
+        courses[idx], lower[:, 0], lower[:, 1], nx, ny, cell, kind, lo, hi, mu_in, mu_out
+    )
+    for m, c in enumerate(cfgs):
+        check_memory(int(plan.nbytes[m]), c, out[idx[m]]["scenario"])
+    for m, fmap in enumerate(fill_fields(plan)):
+        out[idx[m]] = (fmap, out[idx[m]])
+
+
+def check_memory(nbytes: int, cfg: FrictionConfig, what: str) -> None:
+    """Refuse a friction map of ``nbytes`` above ``cfg.memory_mb`` (the setting
+    ``friction_memory_mb``), naming what it needs and how to allow it."""
+    if nbytes > cfg.memory_mb * 1e6:
+        raise ValueError(
+            f"the {what} friction map at friction_cell={cfg.cell:g} m would need "
+            f"{nbytes / 1e6:.3g} MB for one vehicle, more than friction_memory_mb="
+            f"{cfg.memory_mb:g} MB: raise friction_memory_mb or use a coarser friction_cell"
+        )
 
 
 def _open_ground(scenario: str, mu: float, low: float, u: np.ndarray, desc: dict) -> FrictionMap:

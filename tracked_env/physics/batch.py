@@ -123,13 +123,13 @@ def largest(aux, start, count):
 
 
 @njit(cache=True)
-def advance_one(y, cmd, n_sub, params, geo, grid, meta, out):
+def advance_one(y, cmd, n_sub, params, geo, table, pool, meta, out):
     """Advance one vehicle's state ``y`` (NX,) in place by ``n_sub`` ROS2 substeps.
 
     ``cmd`` (2,): commanded belt speeds [m/s], held over the step; ``params``: a
     VehicleParams (the one bundle of parameters), ``geo`` its :func:`geometry`.
-    ``grid`` (ny, nx),
-    ``meta`` (NMETA,): its friction map, sampled at every link each substep. Writes
+    ``table``, ``pool``, ``meta``: its friction map (:mod:`.friction_sampling`),
+    sampled at every link each substep. Writes
     ``out`` (NOUT,): end-of-step outputs, the substeps' peaks, and a status code; on
     a blow-up the state is left at the last good substep and stepping stops. A
     non-finite command leaves the state untouched with STATUS_BAD_COMMAND.
@@ -158,7 +158,7 @@ def advance_one(y, cmd, n_sub, params, geo, grid, meta, out):
     peak_bump = 0.0
     if status == STATUS_OK:
         for _ in range(n_sub):
-            sample_point_friction(y, grid, meta, susp, geo, mu)
+            sample_point_friction(y, table, pool, meta, susp, geo, mu)
             rhs(y, cmd, mu, params, geo, k1, aux, jsum, True)
             peak_beta = max(peak_beta, abs(aux[AUX_BETA]))
             peak_roll = max(peak_roll, abs(y[PHI]))
@@ -183,7 +183,7 @@ def advance_one(y, cmd, n_sub, params, geo, grid, meta, out):
             for i in range(NX):
                 y[i] = y2[i]
     # outputs from the final (last good) state, on the friction under it now
-    sample_point_friction(y, grid, meta, susp, geo, mu)
+    sample_point_friction(y, table, pool, meta, susp, geo, mu)
     rhs(y, cmd, mu, params, geo, k1, aux, jsum, False)
     write_outputs(y, aux, hull, out)
     out[PEAK_SIDE_SLIP] = max(peak_beta, abs(aux[AUX_BETA]))
@@ -198,12 +198,14 @@ def advance_one(y, cmd, n_sub, params, geo, grid, meta, out):
 @njit(cache=True, parallel=True)
 def advance_batch_parallel(
     states, commands, n_sub, hull, susp, track, solver, run, bump, drive,
-    grids, metas, map_index, outputs,
+    tables, pools, metas, map_index, outputs,
 ):  # fmt: skip
     """Advance every vehicle of a batch, ``prange`` over vehicles (see :func:`advance_one`).
 
-    ``states`` (N, NX), ``commands`` (N, 2), ``grids`` (G, ny, nx), ``metas`` (G, NMETA),
-    ``map_index`` (N,) int: which map each vehicle drives on; ``outputs`` (N, NOUT).
+    ``states`` (N, NX), ``commands`` (N, 2); G friction maps: ``tables`` (G, Ct) int32,
+    ``pools`` (G, Cp, T, T), ``metas`` (G, NMETA) (each map's table and pool in the
+    first entries of its slot, :mod:`.friction_sampling`); ``map_index`` (N,) int:
+    which map each vehicle drives on; ``outputs`` (N, NOUT).
     The parameters come as the seven groups of a VehicleParams, in its order
     (``*params``): numba's parallel region takes flat NamedTuples of scalars, not the
     nested bundle, which :func:`advance_one_grouped` rebuilds per vehicle.
@@ -212,27 +214,30 @@ def advance_batch_parallel(
         g = map_index[b]
         advance_one_grouped(
             states[b], commands[b], n_sub, hull, susp, track, solver, run, bump, drive,
-            grids[g], metas[g], outputs[b],
+            tables[g], pools[g], metas[g], outputs[b],
         )  # fmt: skip
 
 
 @njit(cache=True)
 def advance_one_grouped(
-    y, cmd, n_sub, hull, susp, track, solver, run, bump, drive, grid, meta, out
+    y, cmd, n_sub, hull, susp, track, solver, run, bump, drive, table, pool, meta, out
 ):
     """:func:`advance_one` with the parameter bundle passed as its seven groups."""
     params = VehicleParams(hull, susp, track, solver, run, bump, drive)
-    advance_one(y, cmd, n_sub, params, geometry(params), grid, meta, out)
+    advance_one(y, cmd, n_sub, params, geometry(params), table, pool, meta, out)
 
 
 @njit(cache=True)
 def advance_batch_serial(
     states, commands, n_sub, hull, susp, track, solver, run, bump, drive,
-    grids, metas, map_index, outputs,
+    tables, pools, metas, map_index, outputs,
 ):  # fmt: skip
     """As :func:`advance_batch_parallel`, in one thread (no thread start-up for small N)."""
     params = VehicleParams(hull, susp, track, solver, run, bump, drive)
     geo = geometry(params)
     for b in range(states.shape[0]):
         g = map_index[b]
-        advance_one(states[b], commands[b], n_sub, params, geo, grids[g], metas[g], outputs[b])
+        advance_one(
+            states[b], commands[b], n_sub, params, geo,
+            tables[g], pools[g], metas[g], outputs[b],
+        )  # fmt: skip

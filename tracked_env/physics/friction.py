@@ -1,21 +1,26 @@
 """Friction maps: the track-ground friction coefficient over the ground plane.
 
 A map is a grid of square cells in world coordinates. The kernel samples it at every
-track link's ground position every substep (:func:`.friction_sampling.sample_friction`); a point
-off the grid takes the value of the nearest edge cell, so a two-cell grid is an exact
-split or step over the whole plane.
+track link's ground position every substep (:func:`.friction_sampling.sample_friction`);
+a point off the grid takes the value of the nearest edge cell, so a two-cell grid is an
+exact split or step over the whole plane.
+
+The grid is held in tiles (:mod:`.friction_tiles`): a tile table over the cells'
+bounding box and a pool of T x T tiles where every tile of one value is a shared
+constant tile, so a map's memory grows with the length of its boundaries, not its area
+(:attr:`FrictionMap.nbytes`). Every value at every point is the dense grid's.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
 from .friction_sampling import sample_friction_many
-from .layout import MAP_CELL, MAP_X0, MAP_Y0, NMETA
+from .friction_tiles import densify, tile_counts, tiles_of_grid
+from .layout import MAP_CELL, MAP_NTX, MAP_NX, MAP_NY, MAP_TILE, MAP_X0, MAP_Y0, NMETA
 
 #: [-] the largest friction coefficient a map accepts; dry rubber-pad tracks on
 #: concrete are about 1, so 2 catches unit errors without limiting studies.
@@ -29,52 +34,150 @@ def _check_mu(name: str, mu: float) -> float:
     return mu
 
 
-@dataclass(frozen=True, eq=False)
+def _check_values(what: str, values: np.ndarray, where: Callable[[tuple], str]) -> None:
+    bad = ~np.isfinite(values) | (values < 0.0) | (values > MU_MAX)
+    if bad.any():
+        at = tuple(int(k) for k in np.argwhere(bad)[0])
+        raise ValueError(
+            f"friction {what} values must be in [0, {MU_MAX}]; {where(at)} is {values[at]!r}"
+        )
+
+
 class FrictionMap:
-    """Grid ``mu[j, i]`` of friction coefficients; cell (i, j) covers
-    ``[x0 + i*cell, x0 + (i+1)*cell) x [y0 + j*cell, y0 + (j+1)*cell)`` [m]."""
+    """Friction coefficients ``mu[j, i]`` on a grid of ny x nx cells; cell (i, j) covers
+    ``[x0 + i*cell, x0 + (i+1)*cell) x [y0 + j*cell, y0 + (j+1)*cell)`` [m].
 
-    grid: np.ndarray
-    x0: float = 0.0
-    y0: float = 0.0
-    cell: float = 1.0
+    ``FrictionMap(grid, x0, y0, cell)`` takes the dense grid (ny, nx) and tiles it;
+    :meth:`from_tiles` takes the tiles themselves (the course scenarios' builder,
+    ``tracked_env.friction_fields``, makes them without a dense grid). Immutable: the
+    arrays are read-only. :attr:`grid` rebuilds the dense grid on demand (ny x nx x 8
+    bytes: costly for fine maps); :meth:`mu_at` samples without it.
+    """
 
-    def __post_init__(self) -> None:
-        grid = np.ascontiguousarray(self.grid, dtype=np.float64)
+    __slots__ = ("_table", "_pool", "_nx", "_ny", "_x0", "_y0", "_cell")
+
+    def __init__(self, grid: np.ndarray, x0: float = 0.0, y0: float = 0.0, cell: float = 1.0):
+        grid = np.ascontiguousarray(grid, dtype=np.float64)
         if grid.ndim != 2 or grid.size == 0:
             raise ValueError(f"friction grid must be a non-empty 2-D array, got shape {grid.shape}")
-        bad = ~np.isfinite(grid) | (grid < 0.0) | (grid > MU_MAX)
-        if bad.any():
-            j, i = np.argwhere(bad)[0]
+        _check_values("grid", grid, lambda at: f"cell ({at[1]}, {at[0]})")
+        _check_place(x0, y0, cell)
+        table, pool = tiles_of_grid(grid)
+        self._assign(table, pool, grid.shape[1], grid.shape[0], x0, y0, cell)
+
+    @classmethod
+    def from_tiles(
+        cls,
+        table: np.ndarray,
+        pool: np.ndarray,
+        nx: int,
+        ny: int,
+        x0: float = 0.0,
+        y0: float = 0.0,
+        cell: float = 1.0,
+    ) -> FrictionMap:
+        """A map of ``ny`` x ``nx`` cells from its tiles: ``table`` (nty, ntx) int32 tile
+        numbers (nty, ntx = ceil(ny / T), ceil(nx / T), T = ``layout.MAP_TILE``) into
+        ``pool`` (P, T, T); cell (i, j) is ``pool[table[j // T, i // T], j % T, i % T]``."""
+        if not all(isinstance(n, (int, np.integer)) and n >= 1 for n in (nx, ny)):
+            raise ValueError(f"friction map nx and ny must be ints >= 1, got {nx!r}, {ny!r}")
+        ntx, nty = tile_counts(int(nx), int(ny))
+        table = np.ascontiguousarray(table)
+        pool = np.ascontiguousarray(pool, dtype=np.float64)
+        if table.dtype != np.int32 or table.shape != (nty, ntx):
             raise ValueError(
-                f"friction grid values must be in [0, {MU_MAX}]; cell ({i}, {j}) is {grid[j, i]!r}"
+                f"friction tile table must be int32 of shape ({nty}, {ntx}) for {ny} x {nx} "
+                f"cells, got {table.dtype} {table.shape}"
             )
-        for name in ("x0", "y0"):
-            if not math.isfinite(getattr(self, name)):
-                raise ValueError(f"friction map {name} must be finite, got {getattr(self, name)!r}")
-        if not (math.isfinite(self.cell) and self.cell > 0):
-            raise ValueError(f"friction map cell must be > 0 m, got {self.cell!r}")
-        grid.setflags(write=False)
-        object.__setattr__(self, "grid", grid)
+        if pool.ndim != 3 or pool.shape[1:] != (MAP_TILE, MAP_TILE) or pool.shape[0] < 1:
+            raise ValueError(
+                f"friction tile pool must have shape (P >= 1, {MAP_TILE}, {MAP_TILE}), "
+                f"got {pool.shape}"
+            )
+        if table.min() < 0 or table.max() >= pool.shape[0]:
+            raise ValueError(
+                f"friction tile table entries must be in [0, {pool.shape[0]}) (the pool's "
+                f"tiles), got {table.min()}..{table.max()}"
+            )
+        _check_values("tile", pool, lambda at: f"tile {at[0]} cell ({at[2]}, {at[1]})")
+        _check_place(x0, y0, cell)
+        out = cls.__new__(cls)
+        out._assign(table, pool, int(nx), int(ny), x0, y0, cell)
+        return out
+
+    def _assign(self, table, pool, nx, ny, x0, y0, cell) -> None:
+        table.setflags(write=False)
+        pool.setflags(write=False)
+        for name, value in (
+            ("_table", table), ("_pool", pool), ("_nx", nx), ("_ny", ny),
+            ("_x0", float(x0)), ("_y0", float(y0)), ("_cell", float(cell)),
+        ):  # fmt: skip
+            object.__setattr__(self, name, value)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"FrictionMap is immutable (cannot set {name!r})")
+
+    def __reduce__(self):
+        return _from_parts, (self._table, self._pool, self._nx, self._ny, self._x0, self._y0,
+                             self._cell)  # fmt: skip
+
+    def __repr__(self) -> str:
+        return (
+            f"FrictionMap({self._ny} x {self._nx} cells of {self._cell:g} m from "
+            f"({self._x0:g}, {self._y0:g}), {self._pool.shape[0]} tiles, "
+            f"{self.nbytes / 1e6:.3g} MB)"
+        )
+
+    x0 = property(lambda self: self._x0, doc="[m] world x of the grid's first cell edge")
+    y0 = property(lambda self: self._y0, doc="[m] world y of the grid's first cell edge")
+    cell = property(lambda self: self._cell, doc="[m] cell size")
+    table = property(lambda self: self._table, doc="(nty, ntx) int32 tile numbers")
+    pool = property(lambda self: self._pool, doc="(P, T, T) the tiles' cells")
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(ny, nx): the dense grid's shape."""
+        return self._ny, self._nx
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes held: the tile table and the pool."""
+        return self._table.nbytes + self._pool.nbytes
+
+    @property
+    def grid(self) -> np.ndarray:
+        """The dense grid (ny, nx), rebuilt from the tiles on every access: ny x nx x 8
+        bytes (51 MB for the corner at 0.05 m), so for inspection, not for sampling."""
+        out = np.empty((self._ny, self._nx))
+        densify(self._table.ravel(), self._pool, self._table.shape[1], self._ny, self._nx, out)
+        out.setflags(write=False)
+        return out
 
     @property
     def meta(self) -> np.ndarray:
         """The (NMETA,) metadata row the kernel takes."""
         meta = np.empty(NMETA)
-        meta[MAP_X0], meta[MAP_Y0], meta[MAP_CELL] = self.x0, self.y0, self.cell
+        meta[MAP_X0], meta[MAP_Y0], meta[MAP_CELL] = self._x0, self._y0, self._cell
+        meta[MAP_NX], meta[MAP_NY], meta[MAP_NTX] = self._nx, self._ny, self._table.shape[1]
         return meta
 
     @property
     def extent(self) -> tuple[float, float, float, float]:
         """(x_min, x_max, y_min, y_max) of the grid [m]."""
-        ny, nx = self.grid.shape
-        return (self.x0, self.x0 + nx * self.cell, self.y0, self.y0 + ny * self.cell)
+        return (
+            self._x0,
+            self._x0 + self._nx * self._cell,
+            self._y0,
+            self._y0 + self._ny * self._cell,
+        )
 
     def mu_at(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
         """Friction at world points, by the kernel's own sampling rule."""
         xs, ys = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
         out = np.empty(xs.size)
-        sample_friction_many(self.grid, self.meta, xs.ravel().copy(), ys.ravel().copy(), out)
+        sample_friction_many(
+            self._table.ravel(), self._pool, self.meta, xs.ravel().copy(), ys.ravel().copy(), out
+        )
         return out.reshape(xs.shape)
 
     # ---------------------------------------------------------------- constructors
@@ -140,25 +243,40 @@ class FrictionMap:
         return cls(grid, x0=xa, y0=ya, cell=cell)
 
 
-def fill_slot(slot: np.ndarray, grid: np.ndarray) -> None:
-    """Copy ``grid`` into the corner of a larger ``slot``, repeating its far edge cells,
-    which leaves the clamped sampling rule, and so every value, unchanged."""
-    ny, nx = grid.shape
-    slot[:ny, :nx] = grid
-    slot[:ny, nx:] = grid[:, -1:]
-    slot[ny:, :] = slot[ny - 1 : ny, :]
+def _check_place(x0: float, y0: float, cell: float) -> None:
+    for name, v in (("x0", x0), ("y0", y0)):
+        if not math.isfinite(v):
+            raise ValueError(f"friction map {name} must be finite, got {v!r}")
+    if not (math.isfinite(cell) and cell > 0):
+        raise ValueError(f"friction map cell must be > 0 m, got {cell!r}")
 
 
-def stack_maps(maps: Sequence[FrictionMap]) -> tuple[np.ndarray, np.ndarray]:
-    """Stack maps for the batch kernel: grids (G, ny, nx) and metas (G, NMETA).
+def _from_parts(table, pool, nx, ny, x0, y0, cell) -> FrictionMap:
+    """Unpickling: the parts were checked when the map was made."""
+    out = FrictionMap.__new__(FrictionMap)
+    out._assign(np.array(table), np.array(pool), nx, ny, x0, y0, cell)
+    return out
 
-    Smaller grids are padded by :func:`fill_slot`.
-    """
-    ny = max(m.grid.shape[0] for m in maps)
-    nx = max(m.grid.shape[1] for m in maps)
-    grids = np.empty((len(maps), ny, nx))
+
+def stack_maps(
+    maps: Sequence[FrictionMap], tables: int = 0, tiles: int = 0
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Stack maps for the batch kernel: ``tables`` (G, Ct) int32, ``pools`` (G, Cp, T,
+    T) and ``metas`` (G, NMETA), each map's table and pool at the start of its slot.
+    Slots hold at least ``tables`` table entries and ``tiles`` tiles (room to grow);
+    the entries past a map's own are never read (the sampling clamps to its cells)."""
+    ct = max(tables, max(m.table.size for m in maps))
+    cp = max(tiles, max(m.pool.shape[0] for m in maps))
+    out_tables = np.zeros((len(maps), ct), dtype=np.int32)
+    out_pools = np.empty((len(maps), cp, MAP_TILE, MAP_TILE))
     metas = np.empty((len(maps), NMETA))
     for g, m in enumerate(maps):
-        fill_slot(grids[g], m.grid)
-        metas[g] = m.meta
-    return grids, metas
+        put_map(out_tables, out_pools, metas, g, m)
+    return out_tables, out_pools, metas
+
+
+def put_map(tables: np.ndarray, pools: np.ndarray, metas: np.ndarray, g: int, m: FrictionMap):
+    """Copy map ``m`` into slot ``g`` of stacked arrays (:func:`stack_maps`)."""
+    tables[g, : m.table.size] = m.table.ravel()
+    pools[g, : m.pool.shape[0]] = m.pool
+    metas[g] = m.meta

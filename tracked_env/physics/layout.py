@@ -100,6 +100,15 @@ STATUS_MESSAGES = {
 MAP_X0 = 0  # world x of the grid's first cell edge [m]
 MAP_Y0 = 1  # world y of the grid's first cell edge [m]
 MAP_CELL = 2  # cell size [m]
-NMETA = 3
+MAP_NX = 3  # cells along x (a whole number, exact in float64)
+MAP_NY = 4  # cells along y
+MAP_NTX = 5  # tiles along x, ceil(nx / MAP_TILE): the tile table's row length
+NMETA = 6
+#: [cells] side of a map tile. A map is stored as T x T tiles: a table of tile numbers
+#: over its cells' bounding box and a pool of tiles, where every tile whose cells hold
+#: one value is a shared constant tile, so the memory grows with the field's
+#: boundaries, not its area. 16 measured best of 8, 16, 32 at 0.05 m cells on the
+#: corner (tile table + pool per map: the README's friction-map figures).
+MAP_TILE = 16
 # Off the grid a point takes the value of the nearest edge cell (clamped), so a
 # 2-cell grid represents a split or a step over the whole plane exactly.

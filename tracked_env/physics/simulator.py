@@ -15,7 +15,7 @@ import numpy as np
 
 from . import layout as L
 from .batch import advance_batch_parallel, advance_batch_serial
-from .friction import FrictionMap, fill_slot, stack_maps
+from .friction import FrictionMap, put_map, stack_maps
 from .geometry import geometry
 from .parameters import VehicleParams, validate
 from .rhs import rhs
@@ -143,18 +143,20 @@ class VehicleBatch:
         self._kernel = self._resolve_kernel()
 
     def _resolve_kernel(self):
-        """The compiled batch kernel for this batch's argument types (see compiled_for):
-        states, commands, n_sub, the seven parameter groups, grids, metas, map_index,
-        outputs."""
+        """The compiled batch kernels for this batch's argument types (see compiled_for):
+        states, commands, n_sub, the seven parameter groups, tables, pools, metas,
+        map_index, outputs; the step's kernel and the serial one :meth:`refresh` uses."""
         kernel = advance_batch_parallel if self.parallel else advance_batch_serial
-        return compiled_for(
-            kernel, self.states, np.zeros((self.n, L.NU)), self.n_sub, *self.params,
-            self.grids, self.metas, self.map_index, self.outputs,
+        args = (
+            self.states, np.zeros((self.n, L.NU)), self.n_sub, *self.params,
+            self.tables, self.pools, self.metas, self.map_index, self.outputs,
         )  # fmt: skip
+        self._serial = compiled_for(advance_batch_serial, *args)
+        return compiled_for(kernel, *args)
 
     def __getstate__(self) -> dict:
         state = self.__dict__.copy()
-        del state["_kernel"]  # a compiled function does not pickle: resolved again
+        del state["_kernel"], state["_serial"]  # compiled functions do not pickle
         return state
 
     def __setstate__(self, state: dict) -> None:
@@ -181,43 +183,63 @@ class VehicleBatch:
             self.map_index = np.arange(self.n, dtype=np.int64)
         self.maps = maps
         self._unmapped = set()
-        self.grids, self.metas = stack_maps(maps)
+        self.tables, self.pools, self.metas = stack_maps(maps)
 
     def set_map(self, index: int, fmap: FrictionMap) -> None:
         """Give vehicle ``index`` its own friction map, leaving the others' in place."""
+        self.set_maps([index], [fmap])
+
+    def set_maps(self, indices: Sequence[int] | np.ndarray, maps: Sequence[FrictionMap]) -> None:
+        """Give vehicles ``indices`` their own friction maps ``maps`` (one each), leaving
+        the others' in place: the resets of a vector env's step in one call."""
+        idx = [int(i) for i in np.asarray(indices, dtype=np.int64).reshape(-1)]
+        maps = list(maps)
+        if len(maps) != len(idx) or not all(isinstance(m, FrictionMap) for m in maps):
+            raise ValueError(f"set_maps needs one FrictionMap per index ({len(idx)})")
+        for i in idx:
+            if not 0 <= i < self.n:
+                raise IndexError(f"vehicle index {i} out of range for {self.n} vehicles")
         if len(self.maps) != self.n:  # one shared map so far: give each its own slot
             self.set_friction([self.maps[0]] * self.n)
-        self.maps[index] = fmap
-        ny, nx = fmap.grid.shape
-        _, sy, sx = self.grids.shape
-        if ny > sy or nx > sx:  # grow every slot, with headroom so this stays rare
-            grids = np.empty((self.n, max(ny, int(1.25 * sy)), max(nx, int(1.25 * sx))))
-            for g in range(self.n):
-                fill_slot(grids[g], self.grids[g, :sy, :sx])
-            self.grids = grids
-        fill_slot(self.grids[index], fmap.grid)
-        self.metas[index] = fmap.meta
-        self._unmapped.discard(index)
+        for i, m in zip(idx, maps, strict=True):
+            self.maps[i] = m
+        ct, cp = self.tables.shape[1], self.pools.shape[1]
+        need_t = max(m.table.size for m in maps)
+        need_p = max(m.pool.shape[0] for m in maps)
+        if need_t > ct or need_p > cp:  # grow every slot, with headroom so this stays rare
+            self.tables, self.pools, self.metas = stack_maps(
+                self.maps, int(1.25 * ct), int(1.25 * cp)
+            )
+        else:
+            for i, m in zip(idx, maps, strict=True):
+                put_map(self.tables, self.pools, self.metas, i, m)
+        self._unmapped.difference_update(idx)
 
-    def reset(self, index: int, state: np.ndarray) -> None:
-        """Put vehicle ``index`` into ``state`` (NX,) and zero its clock."""
+    def reset(self, index: int | Sequence[int] | np.ndarray, state: np.ndarray) -> None:
+        """Put vehicle ``index`` into ``state`` (NX,), or vehicles ``index`` (k,) into
+        ``state`` (k, NX), and zero their clocks."""
+        idx = np.asarray(index, dtype=np.int64)
         state = np.asarray(state, dtype=np.float64)
-        if state.shape != (L.NX,) or not np.all(np.isfinite(state)):
-            raise ValueError(f"state must be a finite array of shape ({L.NX},)")
-        self.states[index] = state
-        self.steps[index] = 0
-        self.outputs[index] = 0.0
+        shape = (L.NX,) if idx.ndim == 0 else (idx.size, L.NX)
+        if state.shape != shape or not np.all(np.isfinite(state)):
+            raise ValueError(f"state must be a finite array of shape {shape}")
+        self.states[idx] = state
+        self.steps[idx] = 0
+        self.outputs[idx] = 0.0
 
-    def refresh(self, index: int) -> None:
-        """Recompute vehicle ``index``'s outputs from its state, without advancing time."""
-        i = slice(index, index + 1)
-        g = self.map_index[index]
-        if index in self._unmapped:
+    def refresh(self, index: int | Sequence[int] | np.ndarray) -> None:
+        """Recompute the outputs of vehicle ``index`` (or vehicles ``index``) from their
+        states, without advancing time: one kernel call for them all."""
+        idx = np.asarray(index, dtype=np.int64).reshape(-1)
+        if self._unmapped and not self._unmapped.isdisjoint(idx.tolist()):
             self._require_maps()
-        advance_batch_serial(
-            self.states[i], self.states[i, L.BELTS].copy(), 0, *self.params,
-            self.grids[g : g + 1], self.metas[g : g + 1], np.zeros(1, np.int64), self.outputs[i],
+        states = self.states[idx]
+        out = self.outputs[idx]
+        self._serial(
+            states, states[:, L.BELTS].copy(), 0, *self.params,
+            self.tables, self.pools, self.metas, self.map_index[idx], out,
         )  # fmt: skip
+        self.outputs[idx] = out
 
     def _require_maps(self) -> None:
         if self._unmapped:
@@ -245,7 +267,7 @@ class VehicleBatch:
             self._require_maps()
         self._kernel(
             self.states, cmd, self.n_sub, *self.params,
-            self.grids, self.metas, self.map_index, self.outputs,
+            self.tables, self.pools, self.metas, self.map_index, self.outputs,
         )  # fmt: skip
         self.steps += 1
         status = self.outputs[:, L.STATUS]

@@ -20,7 +20,7 @@ from ..courses import describe
 from ..events import loss_of_control
 from ..physics import VehicleBatch
 from ..physics import layout as L
-from ..terrain import friction_maps
+from ..terrain import check_memory, friction_maps
 from .episode import Settler, sample_episode
 from .gates import cone_strikes, road_departures
 from .info import batch_info
@@ -77,10 +77,12 @@ class CornerTask:
         states = self.settler.states(start.speed)
         states[:, L.Y] = start.offset  # the courses start at the origin heading +x
         states[:, L.PSI] = start.heading
-        for j, i in enumerate(idx):
-            self.batch.set_map(int(i), maps[j][0])
-            self.batch.reset(int(i), states[j])
-            self.batch.refresh(int(i))
+        for (fmap, desc), fcfg in zip(maps, start.friction_configs, strict=True):
+            if desc["scenario"] == "custom":  # the env's own maps are checked as built
+                check_memory(fmap.nbytes, fcfg, "custom")
+        self.batch.set_maps(idx, [m for m, _ in maps])
+        self.batch.reset(idx, states)
+        self.batch.refresh(idx)
         where = track_course(start.courses, self.batch.states[idx], self.preview, self.open)
         k = idx.size
         fresh = EpisodeState(
