@@ -157,15 +157,21 @@ def _course_maps(fields: list, courses: np.ndarray, out: list) -> None:
         out[idx[m]] = (fmap, out[idx[m]])
 
 
-def check_memory(nbytes: int, cfg: FrictionConfig, what: str) -> None:
+def check_memory(nbytes: int, cfg: FrictionConfig, scenario: str) -> None:
     """Refuse a friction map of ``nbytes`` above ``cfg.memory_mb`` (the setting
-    ``friction_memory_mb``), naming what it needs and how to allow it."""
-    if nbytes > cfg.memory_mb * 1e6:
-        raise ValueError(
-            f"the {what} friction map at friction_cell={cfg.cell:g} m would need "
-            f"{nbytes / 1e6:.3g} MB for one vehicle, more than friction_memory_mb="
-            f"{cfg.memory_mb:g} MB: raise friction_memory_mb or use a coarser friction_cell"
-        )
+    ``friction_memory_mb``), naming what it needs and how to allow it; ``scenario``:
+    the map's, or ``"custom"`` for one given in the reset options."""
+    if nbytes <= cfg.memory_mb * 1e6:
+        return
+    if scenario == "custom":
+        what, other = "the custom friction map (reset option friction)", "pass a coarser map"
+    else:
+        what = f"the {scenario} friction map at friction_cell={cfg.cell:g} m"
+        other = "use a coarser friction_cell"
+    raise ValueError(
+        f"{what} would need {nbytes / 1e6:.3g} MB for one vehicle, more than "
+        f"friction_memory_mb={cfg.memory_mb:g} MB: raise friction_memory_mb or {other}"
+    )
 
 
 def _open_ground(scenario: str, mu: float, low: float, u: np.ndarray, desc: dict) -> FrictionMap:

@@ -39,7 +39,7 @@ def _check_values(what: str, values: np.ndarray, where: Callable[[tuple], str]) 
     if bad.any():
         at = tuple(int(k) for k in np.argwhere(bad)[0])
         raise ValueError(
-            f"friction {what} values must be in [0, {MU_MAX}]; {where(at)} is {values[at]!r}"
+            f"friction {what} values must be in [0, {MU_MAX}]; {where(at)} is {float(values[at])!r}"
         )
 
 
