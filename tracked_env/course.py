@@ -181,6 +181,14 @@ def half_span(c: np.ndarray) -> float:
     return float(max(max(piece(c, p)[LEFT], piece(c, p)[RIGHT]) for p in range(n)))
 
 
+def half_spans(courses: np.ndarray) -> np.ndarray:
+    """[m] :func:`half_span` of every row of ``courses`` (k, NCOURSE), at once."""
+    used = np.arange(MAX_PIECES) < courses[:, NPIECES, None]
+    sides = courses[:, HEADER : HEADER + MAX_PIECES * NPIECE].reshape(-1, MAX_PIECES, NPIECE)
+    widest = np.maximum(sides[:, :, LEFT], sides[:, :, RIGHT])
+    return np.where(used, widest, -np.inf).max(axis=1)
+
+
 def _default_corners(kinds: list[str]) -> list[tuple[int, int]]:
     out = []
     for p, k in enumerate(kinds):
@@ -284,38 +292,42 @@ def project(c, x, y):
     n = int(c[NPIECES])
     best_s, best_e, best_h, best_d = 0.0, 0.0, 0.0, math.inf
     for p in range(n):
-        q = c[HEADER + p * NPIECE : HEADER + (p + 1) * NPIECE]
-        kind = q[KIND]
+        # straights and arcs read the row at the piece's offset, not through a slice
+        # (a slice costs as much as their arithmetic: the friction maps call this
+        # for every map cell)
+        o = HEADER + p * NPIECE
+        kind = c[o + KIND]
         if kind == STRAIGHT:
-            along = (x - q[X0]) * q[COS0] + (y - q[Y0]) * q[SIN0]
-            lat = -(x - q[X0]) * q[SIN0] + (y - q[Y0]) * q[COS0]
+            along = (x - c[o + X0]) * c[o + COS0] + (y - c[o + Y0]) * c[o + SIN0]
+            lat = -(x - c[o + X0]) * c[o + SIN0] + (y - c[o + Y0]) * c[o + COS0]
             if along < 0.0 and p > 0:
-                dist = _norm(x - q[X0], y - q[Y0])
-            elif along > q[LEN] and p < n - 1:
-                dist = _norm(x - q[X1], y - q[Y1])
+                dist = _norm(x - c[o + X0], y - c[o + Y0])
+            elif along > c[o + LEN] and p < n - 1:
+                dist = _norm(x - c[o + X1], y - c[o + Y1])
             else:
                 dist = abs(lat)
             if dist < best_d:
-                best_s, best_e, best_h, best_d = q[S0] + along, lat, q[H0], dist
+                best_s, best_e, best_h, best_d = c[o + S0] + along, lat, c[o + H0], dist
         elif kind == ARC:
             # centre C; the point at turned angle t is C + rc (sin t, -d cos t) in the
             # start frame, so (lx, -d ly) = r (sin t, cos t), t in [0, angle] (<= pi)
-            rc, d = q[P1], q[P3]
-            dx, dy = x - q[CX], y - q[CY]
+            rc, d = c[o + P1], c[o + P3]
+            dx, dy = x - c[o + CX], y - c[o + CY]
             r = _norm(dx, dy)
-            lx = dx * q[COS0] + dy * q[SIN0]
-            ly = -dx * q[SIN0] + dy * q[COS0]
-            if lx >= 0.0 and -d * ly >= r * q[COSA]:
+            lx = dx * c[o + COS0] + dy * c[o + SIN0]
+            ly = -dx * c[o + SIN0] + dy * c[o + COS0]
+            if lx >= 0.0 and -d * ly >= r * c[o + COSA]:
                 dist = abs(r - rc)
                 if dist < best_d:
                     t = math.atan2(lx, -d * ly)
                     best_s, best_e, best_h, best_d = (
-                        q[S0] + rc * t,
+                        c[o + S0] + rc * t,
                         d * (rc - r),
-                        q[H0] + d * t,
+                        c[o + H0] + d * t,
                         dist,
                     )
         else:
+            q = c[o : o + NPIECE]
             s, e, h, dist = _project_curved(q, x, y, GL_NODES, GL_WEIGHTS)
             if dist < best_d:
                 best_s, best_e, best_h, best_d = s, e, h, dist

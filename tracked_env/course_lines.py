@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from .course_pieces import (
     ARC,
@@ -84,30 +85,27 @@ def centreline_bounds(courses: np.ndarray, step: float) -> tuple[np.ndarray, np.
     """``(lower, upper)`` (k, 2) [m]: per course row, the least and greatest (x, y) of
     :func:`centreline` ``(c, step)``'s points, equal to them bit for bit, computed for
     all k courses together where their pieces are straights and arcs (the others one by
-    one)."""
+    one): the same samples, chaining and formulas, the arcs' sines and cosines by
+    NumPy as :func:`centreline` takes them, the rest in two compiled passes."""
     k = courses.shape[0]
     lower, upper = np.empty((k, 2)), np.empty((k, 2))
     kinds = courses[:, HEADER + KIND : HEADER + MAX_PIECES * NPIECE : NPIECE]
     used = np.arange(MAX_PIECES)[None, :] < courses[:, NPIECES, None]
-    simple = np.flatnonzero(((kinds == STRAIGHT) | (kinds == ARC) | ~used).all(axis=1)).tolist()
-    for b in sorted(set(range(k)) - set(simple)):
+    simple = ((kinds == STRAIGHT) | (kinds == ARC) | ~used).all(axis=1)
+    for b in np.flatnonzero(~simple).tolist():
         pts = centreline(courses[b], step)
         lower[b], upper[b] = pts.min(axis=0), pts.max(axis=0)
-    if not simple:
+    if not simple.any():
         return lower, upper
-    cs = courses[simple]
-    lengths = course_length(cs)
-    parts = [np.linspace(0.0, float(n), max(2, int(n / step) + 1)) for n in lengths]
-    counts = np.array([q.size for q in parts])
-    s = np.concatenate(parts)
-    owner = np.repeat(np.arange(len(simple)), counts)
-    x, y = np.empty_like(s), np.empty_like(s)
-    npieces = cs[:, NPIECES].astype(np.int64)
+    every = bool(simple.all())
+    cs = courses if every else np.ascontiguousarray(courses[simple])
+    lengths = np.ascontiguousarray(course_length(cs))
+    counts = np.maximum(2, (lengths / step).astype(np.int64) + 1)  # int(length / step) + 1
     # each piece's sampled start point, chained by centreline's scalar formulas
-    starts = np.zeros((len(simple), MAX_PIECES, 2))
+    starts = np.zeros((cs.shape[0], MAX_PIECES, 2))
     for j, c in enumerate(cs.tolist()):  # Python floats: the same IEEE arithmetic, faster
         sx, sy = 0.0, 0.0
-        for p in range(int(npieces[j])):
+        for p in range(int(c[NPIECES])):
             q = c[HEADER + p * NPIECE : HEADER + (p + 1) * NPIECE]
             starts[j, p] = sx, sy
             if q[KIND] == STRAIGHT:
@@ -116,28 +114,82 @@ def centreline_bounds(courses: np.ndarray, step: float) -> tuple[np.ndarray, np.
                 rc, d, th = q[P1], q[P3], q[P2]
                 gx, gy = rc * math.sin(th), d * rc * (1.0 - math.cos(th))
                 sx, sy = sx + gx * q[COS0] - gy * q[SIN0], sy + gx * q[SIN0] + gy * q[COS0]
-    for p in range(int(npieces.max())):
-        o = HEADER + p * NPIECE
-        f = cs[owner, o : o + NPIECE]  # (samples, NPIECE): the fields of piece p
-        n_of = npieces[owner]
-        lo, hi = f[:, S0], f[:, S0] + f[:, LEN]
-        m = p < n_of
-        m &= (s > lo) | (p == 0)
-        m &= (s <= hi) | (p == n_of - 1)
-        f, t = f[m], s[m] - lo[m]
-        sx, sy = starts[owner[m], p, 0], starts[owner[m], p, 1]
-        arc = f[:, KIND] == ARC
-        xs, ys = sx + t * f[:, COS0], sy + t * f[:, SIN0]
-        rc, d = f[arc, P1], f[arc, P3]
-        ang = t[arc] / rc
-        fx, fy = rc * np.sin(ang), d * rc * (1.0 - np.cos(ang))
-        xs[arc] = sx[arc] + fx * f[arc, COS0] - fy * f[arc, SIN0]
-        ys[arc] = sy[arc] + fx * f[arc, SIN0] + fy * f[arc, COS0]
-        x[m], y[m] = xs, ys
-    first = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    lower[simple] = np.stack([np.minimum.reduceat(x, first), np.minimum.reduceat(y, first)], 1)
-    upper[simple] = np.stack([np.maximum.reduceat(x, first), np.maximum.reduceat(y, first)], 1)
+    total = int(counts.sum())
+    x, y = np.empty(total), np.empty(total)
+    piece_of = np.empty(total, dtype=np.int64)
+    angle = np.empty(total)  # the arc samples' turned angles t / R, in sample order
+    ang = angle[: _sample_lines(cs, lengths, counts, starts, x, y, piece_of, angle)]
+    lo, hi = (lower, upper) if every else (np.empty((cs.shape[0], 2)), np.empty((cs.shape[0], 2)))
+    _bound_lines(cs, counts, starts, x, y, piece_of, np.sin(ang), np.cos(ang), lo, hi)
+    if not every:
+        lower[simple], upper[simple] = lo, hi
     return lower, upper
+
+
+@njit(cache=True)
+def _sample_lines(cs, lengths, counts, starts, x, y, piece_of, angle):
+    """Pass 1 of :func:`centreline_bounds`: each course's ``np.linspace(0, length,
+    count)`` samples (its formula: ``i * (length / (count - 1))``, the last exactly
+    ``length``), each on its piece (one whose (S0, S0 + LEN] holds it; the first and
+    last pieces reach beyond), a straight's point into ``x``, ``y``, an arc's piece in
+    ``piece_of`` (-1: a straight's) and its angle ``t / R`` next in ``angle``. Returns
+    the number of arc samples."""
+    k = 0
+    a = 0
+    for j in range(cs.shape[0]):
+        c = cs[j]
+        n = int(c[NPIECES])
+        length, count = lengths[j], counts[j]
+        dstep = length / (count - 1)
+        for i in range(count):
+            s = length if i == count - 1 else (i * dstep if dstep != 0.0 else 0.0)
+            p = 0
+            for r in range(n):  # the last piece that claims s, as centreline's overwrite
+                q0 = HEADER + r * NPIECE
+                lo, hi = c[q0 + S0], c[q0 + S0] + c[q0 + LEN]
+                if (r == 0 or s > lo) and (r == n - 1 or s <= hi):
+                    p = r
+            q0 = HEADER + p * NPIECE
+            t = s - c[q0 + S0]
+            if c[q0 + KIND] == STRAIGHT:
+                x[k] = starts[j, p, 0] + t * c[q0 + COS0]
+                y[k] = starts[j, p, 1] + t * c[q0 + SIN0]
+                piece_of[k] = -1
+            else:
+                angle[a] = t / c[q0 + P1]
+                piece_of[k] = p
+                a += 1
+            k += 1
+    return a
+
+
+@njit(cache=True)
+def _bound_lines(cs, counts, starts, x, y, piece_of, sin_a, cos_a, lower, upper):
+    """Pass 2: the arc samples' points from their angles' sines and cosines (in sample
+    order), then each course's least and greatest x and y."""
+    k = 0
+    a = 0
+    for j in range(cs.shape[0]):
+        c = cs[j]
+        k0 = k
+        for _ in range(counts[j]):
+            p = piece_of[k]
+            if p >= 0:
+                q0 = HEADER + p * NPIECE
+                rc, d = c[q0 + P1], c[q0 + P3]
+                fx, fy = rc * sin_a[a], d * rc * (1.0 - cos_a[a])
+                sx, sy = starts[j, p, 0], starts[j, p, 1]
+                x[k] = sx + fx * c[q0 + COS0] - fy * c[q0 + SIN0]
+                y[k] = sy + fx * c[q0 + SIN0] + fy * c[q0 + COS0]
+                a += 1
+            k += 1
+        lower[j, 0], upper[j, 0] = x[k0], x[k0]
+        lower[j, 1], upper[j, 1] = y[k0], y[k0]
+        for i in range(k0 + 1, k):
+            lower[j, 0] = min(lower[j, 0], x[i])
+            upper[j, 0] = max(upper[j, 0], x[i])
+            lower[j, 1] = min(lower[j, 1], y[i])
+            upper[j, 1] = max(upper[j, 1], y[i])
 
 
 def edge_lines(c: np.ndarray, step: float = 0.5) -> list[tuple[np.ndarray, np.ndarray, bool]]:

@@ -24,7 +24,7 @@ from functools import lru_cache
 import numpy as np
 
 from .config import FrictionConfig
-from .course import centreline_bounds, corners_of, course_length, half_span
+from .course import centreline_bounds, corners_of, course_length, half_spans
 from .friction_fields import FIELD_LEFT, FIELD_RIGHT, FIELD_S_BAND, fill_fields, plan_fields
 from .physics import FrictionMap
 
@@ -140,16 +140,14 @@ def _course_maps(fields: list, courses: np.ndarray, out: list) -> None:
     cfgs = [c for _, _, c in fields]
     cell = np.array([c.cell for c in cfgs], dtype=np.float64)
     step = 2.0  # [m] centreline sampling for the extent; the pad covers the sag between
-    lower, upper = centreline_bounds(courses[idx], step)
-    pad = (np.array([half_span(c) for c in courses[idx]]) + MAP_MARGIN + step)[:, None]
+    rows = courses[idx]
+    lower, upper = centreline_bounds(rows, step)
+    pad = (half_spans(rows) + MAP_MARGIN + step)[:, None]
     lower, upper = lower - pad, upper + pad
-    nx = np.array([max(1, math.ceil(n)) for n in (upper[:, 0] - lower[:, 0]) / cell])
-    ny = np.array([max(1, math.ceil(n)) for n in (upper[:, 1] - lower[:, 1]) / cell])
-    kind, lo, hi, mu_in, mu_out = (
-        np.array(v) for v in zip(*(f for _, f, _ in fields), strict=True)
-    )
+    n = np.maximum(1.0, np.ceil((upper - lower) / cell[:, None])).astype(np.int64)
+    kind, lo, hi, mu_in, mu_out = zip(*(f for _, f, _ in fields), strict=True)
     plan = plan_fields(
-        courses[idx], lower[:, 0], lower[:, 1], nx, ny, cell, kind, lo, hi, mu_in, mu_out
+        rows, lower[:, 0], lower[:, 1], n[:, 0], n[:, 1], cell, kind, lo, hi, mu_in, mu_out
     )
     for m, c in enumerate(cfgs):
         check_memory(int(plan.nbytes[m]), c, out[idx[m]]["scenario"])

@@ -101,8 +101,14 @@ class FrictionMap:
             )
         _check_values("tile", pool, lambda at: f"tile {at[0]} cell ({at[2]}, {at[1]})")
         _check_place(x0, y0, cell)
+        return cls._of_tiles(table, pool, int(nx), int(ny), x0, y0, cell)
+
+    @classmethod
+    def _of_tiles(cls, table, pool, nx, ny, x0, y0, cell) -> FrictionMap:
+        """:meth:`from_tiles` without its checks, for builders whose parts are right by
+        construction (checked values, laid out by :mod:`.friction_tiles`)."""
         out = cls.__new__(cls)
-        out._assign(table, pool, int(nx), int(ny), x0, y0, cell)
+        out._assign(table, pool, nx, ny, x0, y0, cell)
         return out
 
     def _assign(self, table, pool, nx, ny, x0, y0, cell) -> None:
@@ -184,7 +190,8 @@ class FrictionMap:
     @classmethod
     def uniform(cls, mu: float) -> FrictionMap:
         """The same friction everywhere."""
-        return cls(np.array([[_check_mu("mu", mu)]]))
+        pool = np.full((1, MAP_TILE, MAP_TILE), _check_mu("mu", mu))
+        return cls._of_tiles(np.zeros((1, 1), dtype=np.int32), pool, 1, 1, 0.0, 0.0, 1.0)
 
     @classmethod
     def split(cls, mu_left: float, mu_right: float, y_split: float = 0.0) -> FrictionMap:
@@ -253,9 +260,7 @@ def _check_place(x0: float, y0: float, cell: float) -> None:
 
 def _from_parts(table, pool, nx, ny, x0, y0, cell) -> FrictionMap:
     """Unpickling: the parts were checked when the map was made."""
-    out = FrictionMap.__new__(FrictionMap)
-    out._assign(np.array(table), np.array(pool), nx, ny, x0, y0, cell)
-    return out
+    return FrictionMap._of_tiles(np.array(table), np.array(pool), nx, ny, x0, y0, cell)
 
 
 def stack_maps(

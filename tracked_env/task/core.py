@@ -56,6 +56,7 @@ class CornerTask:
             n, self.preview.size, cfg.course.road_width, self.steer_dtype
         )
         self.layouts = [cfg.course.layout] * n  # each lane change episode's layout
+        self.specs: dict = {}  # the course's pieces by layout (sample_episode's)
 
     def reset(
         self,
@@ -66,7 +67,7 @@ class CornerTask:
         """Start new episodes for vehicles ``idx``: vehicle ``idx[j]`` draws from
         ``rngs[j]`` with overrides ``options[j]``, and starts settled, straight ahead."""
         idx = np.asarray(idx, dtype=np.int64)
-        start = sample_episode(rngs, options, self.cfg)
+        start = sample_episode(rngs, options, self.cfg, self.specs)
         maps = friction_maps(
             start.friction_draws, start.friction_configs, None if self.open else start.courses
         )

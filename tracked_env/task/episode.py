@@ -40,13 +40,22 @@ class EpisodeStart(NamedTuple):
 
 
 def sample_episode(
-    rngs: Sequence[np.random.Generator], options: Sequence[EpisodeOptions], cfg: EnvConfig
+    rngs: Sequence[np.random.Generator],
+    options: Sequence[EpisodeOptions],
+    cfg: EnvConfig,
+    specs: dict | None = None,
 ) -> EpisodeStart:
-    """Draw k episodes, episode j from ``rngs[j]`` with overrides ``options[j]``."""
+    """Draw k episodes, episode j from ``rngs[j]`` with overrides ``options[j]``.
+
+    ``specs``: the course's pieces by layout (None: the configured one), filled as
+    needed; a caller that keeps it between calls (:class:`~.core.CornerTask`) saves
+    building and checking the pieces at every reset."""
     cc = cfg.course
     rows, targets, speeds, draws, fcfgs, fmaps = [], [], [], [], [], []
     offsets, headings = [], []
-    specs = {None: cc.piece_specs(cfg.vehicle)}
+    specs = {} if specs is None else specs
+    if None not in specs:
+        specs[None] = cc.piece_specs(cfg.vehicle)
     for rng, opts in zip(rngs, options, strict=True):
         # every sample is drawn even when overridden: same stream, same later episodes
         if opts.layout not in specs:
