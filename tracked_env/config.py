@@ -715,7 +715,8 @@ class FrictionConfig:
     low_mu: Range = (0.1, 0.3)  # [-] the patch, the slippery verge, the wet side of a step
     cell: float = 1.0  # [m] friction-map resolution of non-uniform scenarios (kwarg friction_cell)
     # [MB] most memory (1e6 bytes) one vehicle's friction map may take (kwarg
-    # friction_memory_mb): generous, as the corner at the finest cell, 0.05 m, takes ~1.
+    # friction_memory_mb). Generous: the widest default corner at the finest cell,
+    # 0.05 m, takes 0.62 MB (tiled; it was 26.6 MB dense).
     memory_mb: float = 64.0
 
     def __post_init__(self) -> None:

@@ -107,8 +107,10 @@ NMETA = 6
 #: [cells] side of a map tile. A map is stored as T x T tiles: a table of tile numbers
 #: over its cells' bounding box and a pool of tiles, where every tile whose cells hold
 #: one value is a shared constant tile, so the memory grows with the field's
-#: boundaries, not its area. 16 measured best of 8, 16, 32 at 0.05 m cells on the
-#: corner (tile table + pool per map: the README's friction-map figures).
+#: boundaries, not its area. Measured on the widest default corner (R 40 m, 180 deg)
+#: at 0.05 m cells, patch / split / step maps: T = 8 0.42 / 0.48 / 0.32 MB, T = 16
+#: 0.50 / 0.62 / 0.27 MB, T = 32 0.95 / 1.18 / 0.46 MB (the dense grid: 26.6 MB); 16
+#: keeps the table 4x smaller than 8 for about the same total.
 MAP_TILE = 16
 # Off the grid a point takes the value of the nearest edge cell (clamped), so a
 # 2-cell grid represents a split or a step over the whole plane exactly.
