@@ -171,3 +171,15 @@ def test_stacked_slots_hold_each_map_at_their_start():
         np.testing.assert_array_equal(tables[g, : m.table.size], m.table.ravel())
         np.testing.assert_array_equal(pools[g, : m.pool.shape[0]], m.pool)
         np.testing.assert_array_equal(metas[g], m.meta)
+
+
+def test_batched_calls_over_no_vehicle_change_nothing():
+    """A vector env's reset of no env: set_maps, reset and refresh of none."""
+    batch = VehicleBatch(2, friction=FrictionMap.uniform(0.5), parallel=False)
+    before = batch.outputs.copy(), batch.states.copy()
+    none = np.array([], dtype=np.int64)
+    batch.set_maps(none, [])
+    batch.reset(none, np.empty((0, L.NX)))
+    batch.refresh(none)
+    np.testing.assert_array_equal(batch.outputs, before[0])
+    np.testing.assert_array_equal(batch.states, before[1])

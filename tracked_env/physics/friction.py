@@ -78,7 +78,8 @@ class FrictionMap:
     ) -> FrictionMap:
         """A map of ``ny`` x ``nx`` cells from its tiles: ``table`` (nty, ntx) int32 tile
         numbers (nty, ntx = ceil(ny / T), ceil(nx / T), T = ``layout.MAP_TILE``) into
-        ``pool`` (P, T, T); cell (i, j) is ``pool[table[j // T, i // T], j % T, i % T]``."""
+        ``pool`` (P, T, T); cell (i, j) is ``pool[table[j // T, i // T], j % T, i % T]``.
+        Both are copied."""
         if not all(isinstance(n, (int, np.integer)) and n >= 1 for n in (nx, ny)):
             raise ValueError(f"friction map nx and ny must be ints >= 1, got {nx!r}, {ny!r}")
         ntx, nty = tile_counts(int(nx), int(ny))
@@ -101,7 +102,8 @@ class FrictionMap:
             )
         _check_values("tile", pool, lambda at: f"tile {at[0]} cell ({at[2]}, {at[1]})")
         _check_place(x0, y0, cell)
-        return cls._of_tiles(table, pool, int(nx), int(ny), x0, y0, cell)
+        # copies: the map's arrays are made read-only, the caller's stay as they were
+        return cls._of_tiles(table.copy(), pool.copy(), int(nx), int(ny), x0, y0, cell)
 
     @classmethod
     def _of_tiles(cls, table, pool, nx, ny, x0, y0, cell) -> FrictionMap:
@@ -153,7 +155,8 @@ class FrictionMap:
     @property
     def grid(self) -> np.ndarray:
         """The dense grid (ny, nx), rebuilt from the tiles on every access: ny x nx x 8
-        bytes (51 MB for the corner at 0.05 m), so for inspection, not for sampling."""
+        bytes (26.6 MB for the widest default corner at 0.05 m): for inspection, not
+        for sampling."""
         out = np.empty((self._ny, self._nx))
         densify(self._table.ravel(), self._pool, self._table.shape[1], self._ny, self._nx, out)
         out.setflags(write=False)

@@ -110,8 +110,10 @@ class VehicleBatch:
     """N vehicles, their states (N, NX) and outputs (N, NOUT), advanced together.
 
     ``friction`` is one :class:`FrictionMap` for all, or a sequence of N maps; or
-    ``None``, and then every vehicle must be given its map by :meth:`set_map` (or all
-    by :meth:`set_friction`) before it is stepped: no friction is assumed.
+    ``None``, and then every vehicle must be given its map by :meth:`set_map` /
+    :meth:`set_maps` (or all by :meth:`set_friction`) before it is stepped: no friction
+    is assumed. The maps are held stacked in per-vehicle slots (:func:`.stack_maps`),
+    which grow, for all, when a bigger map arrives.
     ``parallel`` picks the prange kernel (True) or one thread (False); None picks by
     size (:data:`PARALLEL_MIN_BATCH`).
     """
@@ -199,6 +201,8 @@ class VehicleBatch:
         for i in idx:
             if not 0 <= i < self.n:
                 raise IndexError(f"vehicle index {i} out of range for {self.n} vehicles")
+        if not idx:
+            return
         if len(self.maps) != self.n:  # one shared map so far: give each its own slot
             self.set_friction([self.maps[0]] * self.n)
         for i, m in zip(idx, maps, strict=True):
