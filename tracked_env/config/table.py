@@ -104,6 +104,13 @@ SETTINGS: tuple[Setting, ...] = (
         Number(0.05, 10.0, "m"),
         "friction-map resolution of non-uniform scenarios",
     ),
+    Setting(
+        "friction_memory_mb",
+        "friction",
+        "memory_mb",
+        Number(0.0, 1e6, "MB", open_lo=True),
+        "most memory one vehicle's friction map may take; a map that needs more is refused",
+    ),
     # events
     Setting(
         "spin_out_side_slip",
