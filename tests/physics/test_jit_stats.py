@@ -8,7 +8,7 @@ import numpy as np
 
 from tracked_env.physics import FrictionMap, VehicleBatch, VehicleParams, compile_stats
 from tracked_env.physics import layout as L
-from tracked_env.physics.friction_sampling import sample_friction_many
+from tracked_env.physics.ros2 import cholesky_inplace
 
 
 def test_every_kernel_is_counted_as_plain_data():
@@ -28,16 +28,16 @@ def test_every_kernel_is_counted_as_plain_data():
 
 
 def test_a_new_signature_is_counted_once():
-    """A layout no caller uses (a strided 'A' grid) adds one signature, compiled or
-    loaded, to the kernel called and to no other entry point."""
+    """A layout no caller uses (a Fortran-ordered matrix) adds one signature, compiled
+    or loaded, to the kernel called and to no other entry point."""
     before = compile_stats()
-    grid = np.arange(12.0).reshape(3, 4)[:, ::2]  # non-contiguous: a signature of its own
-    xs = np.array([0.5, 1.5])
-    out = np.empty(2)
-    sample_friction_many(grid, np.array([0.0, 0.0, 1.0]), xs, xs, out)
-    assert out.tolist() == [grid[0, 0], grid[1, 1]]
+    m = np.random.default_rng(0).normal(size=(6, 6))
+    spd = m @ m.T + 6.0 * np.eye(6)
+    a = np.asfortranarray(spd)  # 'F' layout: a signature of its own
+    cholesky_inplace(a)
+    np.testing.assert_allclose(np.tril(a), np.linalg.cholesky(spd), rtol=1e-12)
     after = compile_stats()
-    s0, s1 = before["sample_friction_many"], after["sample_friction_many"]
+    s0, s1 = before["cholesky_inplace"], after["cholesky_inplace"]
     assert s1["signatures"] == s0["signatures"] + 1
     assert s1["compiled"] + s1["cache_hits"] == s0["compiled"] + s0["cache_hits"] + 1
     assert after["advance_batch_serial"] == before["advance_batch_serial"]
