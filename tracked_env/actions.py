@@ -28,11 +28,13 @@ and the one mapping from an action to belt commands.
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
 from gymnasium import spaces
+from numba import njit
 
 from .config import EnvConfig
 from .physics import gear_table
@@ -88,7 +90,7 @@ def check_actions(actions, cfg: EnvConfig, n: int, single: bool) -> np.ndarray:
     a = a.reshape(n, k)
     if cfg.action_mode == "tracks":
         a = a.astype(np.float64)
-        if not np.all(np.isfinite(a)):
+        if not all_finite(a):
             raise ValueError(f"action must be finite, got {np.asarray(actions).tolist()}")
         return a
     if a.dtype.kind == "f":
@@ -98,15 +100,36 @@ def check_actions(actions, cfg: EnvConfig, n: int, single: bool) -> np.ndarray:
             )
     a = a.astype(np.int64)
     high = gear_nvec(cfg)
-    bad = (a < 0) | (a >= high)
-    if bad.any():
-        row, col = np.argwhere(bad)[0]
+    first = first_out_of_range(a, high)
+    if first >= 0:
+        row, col = divmod(first, k)
         name = ("gear", "steer", "throttle")[col]
         raise ValueError(
             f"{name} index must be in 0..{high[col] - 1}, "
             f"got {a[row, col]} (action {a[row].tolist()})"
         )
     return a
+
+
+@njit(cache=True)
+def all_finite(a):
+    """Whether every entry of the 2-D float array ``a`` is finite (no NaN, no inf)."""
+    for v in a.flat:
+        if not math.isfinite(v):
+            return False
+    return True
+
+
+@njit(cache=True)
+def first_out_of_range(a, high):
+    """The flat index of the first entry of ``a`` (N, k) outside ``0 .. high[j] - 1``
+    (its column's count), or -1 if none is."""
+    n, k = a.shape
+    for i in range(n):
+        for j in range(k):
+            if a[i, j] < 0 or a[i, j] >= high[j]:
+                return i * k + j
+    return -1
 
 
 # ---------------------------------------------------------------- command mapping
@@ -149,7 +172,9 @@ def command(actions: np.ndarray, cfg: EnvConfig) -> Command:
     proportional generalisation (the same floats at fractions +1, 0, -1 and A = 1).
     """
     if cfg.action_mode == "tracks":
-        return Command(np.clip(actions, -1.0, 1.0) * cfg.max_track_speed, None, None, None)
+        belts = np.empty(actions.shape)
+        clipped_belts(actions, cfg.max_track_speed, belts)
+        return Command(belts, None, None, None)
     top, ratio = gear_arrays(cfg.third_gear_ratio)
     gear_idx, steer_idx, level = actions[:, 0], actions[:, 1], actions[:, 2]
     steer = steer_fractions(cfg)[steer_idx]
@@ -160,7 +185,18 @@ def command(actions: np.ndarray, cfg: EnvConfig) -> Command:
         left, right = differential_speeds_unchecked(mean, ratio[gear_idx], steer)
     else:
         left, right = variable_steer_speeds(mean, ratio[gear_idx], steer, cfg.steer_authority)
-    return Command(np.stack([left, right], axis=1), gear_idx + 1, steer, throttle)
+    belts = np.empty((actions.shape[0], 2))
+    belts[:, 0] = left
+    belts[:, 1] = right
+    return Command(belts, gear_idx + 1, steer, throttle)
+
+
+@njit(cache=True)
+def clipped_belts(actions, max_track_speed, out):
+    """``out`` = ``clip(actions, -1, 1) * max_track_speed`` [m/s] (checked, finite actions)."""
+    for i in range(actions.shape[0]):
+        for j in range(actions.shape[1]):
+            out[i, j] = min(max(actions[i, j], -1.0), 1.0) * max_track_speed
 
 
 def full_steer_curvature(cfg: EnvConfig) -> np.ndarray:

@@ -20,12 +20,18 @@ missed. Vectorised over a batch: every argument has a leading axis N.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from .config import EventConfig
 from .physics import layout as L
 
 #: Loss-of-control kinds, by priority when several happen in one step.
 LOC_KINDS = ("numerical", "rollover", "spin_out", "road_departure")
+#: Code -> kind: 0 in control (None), ``1 + i`` kind ``LOC_KINDS[i]`` (the kernel's ints).
+KIND_OF_CODE = np.array([None, *LOC_KINDS], dtype=object)
+NUMERICAL, ROLLOVER, SPIN_OUT, ROAD_DEPARTURE = (
+    1 + LOC_KINDS.index(k) for k in ("numerical", "rollover", "spin_out", "road_departure")
+)
 
 
 def loss_of_control(
@@ -53,24 +59,37 @@ def loss_of_control(
     Returns:
         (N,) object array: a kind from :data:`LOC_KINDS`, or None.
     """
-    speed = np.hypot(states[:, L.U], states[:, L.V])
     n = states.shape[0]
-    if departed is not None:
-        pass
-    elif road_half_width is None or lateral_error is None:
-        departed = np.zeros(n, dtype=bool)
-    else:
-        departed = np.abs(lateral_error) > road_half_width
-    flags = {
-        "numerical": outputs[:, L.STATUS] != L.STATUS_OK,
-        "rollover": (outputs[:, L.MIN_SIDE_LOAD] <= 0.0)
-        | (outputs[:, L.PEAK_ROLL] > events.rollover_roll)
-        | (outputs[:, L.PEAK_PITCH] > events.rollover_pitch),
-        "spin_out": (outputs[:, L.PEAK_SIDE_SLIP] > events.spin_out_side_slip)
-        & (speed > events.spin_out_min_speed),
-        "road_departure": departed,
-    }
-    kind = np.full(n, None, dtype=object)
-    for k in reversed(LOC_KINDS):  # highest priority written last
-        kind[flags[k]] = k
-    return kind
+    if departed is None:
+        if road_half_width is None or lateral_error is None:
+            departed = np.zeros(n, dtype=bool)
+        else:
+            departed = np.abs(lateral_error) > road_half_width
+    codes = np.empty(n, dtype=np.int64)
+    loss_codes(
+        states, outputs, np.asarray(departed, dtype=bool), events.rollover_roll,
+        events.rollover_pitch, events.spin_out_side_slip, events.spin_out_min_speed, codes,
+    )  # fmt: skip
+    return KIND_OF_CODE[codes]
+
+
+@njit(cache=True)
+def loss_codes(states, outputs, departed, max_roll, max_pitch, max_side_slip, min_speed, out):
+    """The loss-of-control kind of each vehicle b as a code into :data:`KIND_OF_CODE`
+    (0: in control); the rules of :func:`loss_of_control`, the highest-priority kind
+    that holds. ``max_roll``, ``max_pitch``, ``max_side_slip`` [rad] and ``min_speed``
+    [m/s] are :class:`~tracked_env.config.EventConfig`'s thresholds."""
+    for b in range(states.shape[0]):
+        o = outputs[b]
+        if o[L.STATUS] != L.STATUS_OK:
+            out[b] = NUMERICAL
+        elif o[L.MIN_SIDE_LOAD] <= 0.0 or o[L.PEAK_ROLL] > max_roll or o[L.PEAK_PITCH] > max_pitch:
+            out[b] = ROLLOVER
+        elif o[L.PEAK_SIDE_SLIP] > max_side_slip and (
+            np.hypot(states[b, L.U], states[b, L.V]) > min_speed
+        ):
+            out[b] = SPIN_OUT
+        elif departed[b]:
+            out[b] = ROAD_DEPARTURE
+        else:
+            out[b] = 0

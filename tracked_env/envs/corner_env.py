@@ -21,7 +21,6 @@ from .common import (
     LANE_CHANGE_KWARGS,
     RENDER_MODES,
     check_render_mode,
-    info_rows,
     observation_space,
     with_defaults,
 )
@@ -63,7 +62,7 @@ class CornerEnv(gym.Env):
         opts = parse_options(options, self.cfg)
         self.task.reset(_FIRST, [self.np_random], [opts])
         self._started = True
-        info = info_rows(self.task.info(), _FIRST)[0]
+        info = self.task.info_row(0)
         self._path = [(info["x"], info["y"])]
         return self.task.observe()[0], info
 
@@ -72,7 +71,7 @@ class CornerEnv(gym.Env):
             raise ResetNeeded(f"{type(self).__name__}: call reset() before step()")
         a = check_actions(action, self.cfg, 1, single=True)
         obs, reward, terminated = self.task.step(a)
-        info = info_rows(self.task.info(), _FIRST)[0]
+        info = self.task.info_row(0)
         if self.render_mode is not None:
             self._path.append((info["x"], info["y"]))
         return obs[0], float(reward[0]), bool(terminated[0]), False, info

@@ -23,8 +23,8 @@ from ..physics import layout as L
 from ..terrain import friction_maps
 from .episode import Settler, sample_episode
 from .gates import cone_strikes, road_departures
-from .info import batch_info
-from .observation import observation_rows, observe
+from .info import InfoBlocks, info_blocks
+from .observation import ObsPlan, observation_rows
 from .outcome import judge_step
 from .reward import RewardTerms, reward_terms
 from .state import EpisodeState, initial_state, objects, with_rows
@@ -47,7 +47,9 @@ class CornerTask:
         )
         self.preview = np.asarray(cfg.preview_distances, dtype=np.float64)
         self.rows = observation_rows(cfg)
+        self.obs_plan = ObsPlan.of(self.rows)
         self.obs_dim = len(self.rows)
+        self.controls = cfg.action_mode == "gear"  # info has the gear controls
         self.settler = Settler(cfg.vehicle)
         # the steer as the action mapping gives it: the fixed steer's int signs, a
         # variable steer's float fractions
@@ -130,8 +132,13 @@ class CornerTask:
             cfg,
             end.first_strike,
         )
-        self.state = ep._replace(
-            **where._asdict(),
+        self.state = EpisodeState(
+            courses=ep.courses,
+            target_speed=ep.target_speed,
+            progress=where.progress,
+            lateral_error=where.lateral_error,
+            heading_error=where.heading_error,
+            curvature=where.curvature,
             gear=ep.gear if cmd.gear is None else cmd.gear,
             steer=ep.steer if cmd.steer is None else cmd.steer,
             throttle=ep.throttle if cmd.throttle is None else cmd.throttle,
@@ -141,18 +148,26 @@ class CornerTask:
             had_strike=end.had_strike,
             is_success=end.is_success,
             reward=terms,
+            friction=ep.friction,
         )
         return self.observe(), terms.total(), end.terminated
 
     def observe(self) -> np.ndarray:
         """Observations (N, D) float32 (the rows of :func:`observation_rows`)."""
-        return observe(self.rows, self.batch.states, self.batch.outputs, self.state)
+        return self.obs_plan.observe(self.batch.states, self.batch.outputs, self.state)
 
     def info(self) -> dict[str, np.ndarray]:
         """The ``info`` entries of every vehicle, as arrays over the batch (SI, rad)."""
-        controls = self.cfg.action_mode == "gear"
+        return self._info().arrays()
+
+    def info_row(self, i: int) -> dict:
+        """Vehicle ``i``'s ``info`` entries as one env's dict (Python scalars; the
+        same as ``info_rows(self.info(), [i])[0]``, without the batch arrays)."""
+        return self._info().row(i)
+
+    def _info(self) -> InfoBlocks:
         b = self.batch
-        return batch_info(b.states, b.outputs, b.sim_time, self.state, controls)
+        return info_blocks(b.states, b.outputs, b.sim_time, self.state, self.controls)
 
     def episode(self, i: int) -> dict:
         """Vehicle ``i``'s episode conditions (course geometry, friction scenario)."""

@@ -1,17 +1,123 @@
-"""The ``info`` of every vehicle, as arrays over the batch (SI units, radians).
+"""The ``info`` of every vehicle, as arrays over the batch (SI units, radians), or as one
+vehicle's dict.
 
 Names and shapes as DESIGN.md section 3 lists them, and with the gear controls the
 engaged ``gear`` (1..7), ``steer`` (+1 left, 0, -1 right) and ``throttle`` (fraction of
-the gear's top speed), as the observation has them; the adapters split the arrays
-into one dict per env (``tracked_env.envs.common.info_rows``).
+the gear's top speed), as the observation has them. :func:`info_blocks` computes the
+entries once: the scalar floats as one block (a kernel fills it), the others as
+columns. :meth:`InfoBlocks.arrays` gives the batch's dict of arrays (the vector env),
+:meth:`InfoBlocks.row` one vehicle's dict of Python scalars (the single env), the same
+values either way.
 """
 
 from __future__ import annotations
 
+from typing import Any, NamedTuple
+
 import numpy as np
+from numba import njit
 
 from ..physics import layout as L
+from .reward import REWARD_TERMS
 from .state import EpisodeState
+
+#: Scalar float entries read from the vehicle state (N, NX): (name, state index).
+STATE_FLOATS = (
+    ("x", L.X), ("y", L.Y), ("z", L.Z), ("yaw", L.PSI), ("roll", L.PHI),
+    ("pitch", L.THETA), ("u", L.U), ("v", L.V), ("yaw_rate", L.R),
+)  # fmt: skip
+#: Scalar float entries read from the kernel outputs (N, NOUT): (name, output index).
+OUTPUT_FLOATS = (("side_slip", L.SIDE_SLIP), ("lat_accel", L.LAT_ACCEL))
+#: The float block's rows: the entries above, the ones :func:`float_block` computes
+#: or copies, and the reward terms.
+FLOATS = (
+    *(k for k, _ in STATE_FLOATS),
+    *(k for k, _ in OUTPUT_FLOATS),
+    "speed", "progress", "lateral_error", "sim_time", "target_speed", "mean_speed", "cost",
+    *REWARD_TERMS,
+)  # fmt: skip
+#: The entries' order in ``info`` (DESIGN.md's); the gear controls come before the reward terms.
+ORDER = (
+    "x", "y", "z", "yaw", "roll", "pitch", "u", "v", "yaw_rate", "speed", "side_slip",
+    "lat_accel", "track_speed", "track_slip", "station_forces", "friction_under_tracks",
+    "progress", "lateral_error", "sim_time", "target_speed", "mean_speed",
+    "loss_of_control", "cone_strike", "failure", "is_success", "cost",
+)  # fmt: skip
+CONTROLS = ("gear", "steer", "throttle")
+
+_STATE_ROWS = np.array([FLOATS.index(k) for k, _ in STATE_FLOATS])
+_STATE_COLS = np.array([i for _, i in STATE_FLOATS])
+_OUTPUT_ROWS = np.array([FLOATS.index(k) for k, _ in OUTPUT_FLOATS])
+_OUTPUT_COLS = np.array([i for _, i in OUTPUT_FLOATS])
+SPEED, PROGRESS, LATERAL_ERROR, SIM_TIME, TARGET_SPEED, MEAN_SPEED, COST, REWARD0 = (
+    FLOATS.index(k)
+    for k in (
+        "speed", "progress", "lateral_error", "sim_time", "target_speed", "mean_speed",
+        "cost", REWARD_TERMS[0],
+    )
+)  # fmt: skip
+
+
+class InfoBlocks(NamedTuple):
+    """The ``info`` entries of N vehicles, computed once.
+
+    ``floats`` (len(FLOATS), N) is fresh; ``columns`` holds the other entries by name,
+    (N,) or (N, k), as views of the state, outputs and episode state (copied on the
+    way out); ``keys`` is the entries' order.
+    """
+
+    floats: np.ndarray
+    columns: dict[str, np.ndarray]
+    keys: tuple[str, ...]
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The batch ``info``: every entry a fresh array with leading axis N."""
+        out = dict.fromkeys(self.keys)
+        out.update(zip(FLOATS, self.floats, strict=True))
+        out.update((k, v.copy()) for k, v in self.columns.items())
+        return out
+
+    def row(self, i: int) -> dict[str, Any]:
+        """Vehicle ``i``'s ``info``: scalars as Python ``float`` / ``bool`` / ``int``,
+        strings and None as they are, (k,) entries as fresh NumPy arrays (what
+        ``tracked_env.envs.common.info_rows`` makes of :meth:`arrays`)."""
+        out = dict.fromkeys(self.keys)
+        out.update(zip(FLOATS, self.floats[:, i].tolist(), strict=True))
+        for k, v in self.columns.items():
+            out[k] = v[i].copy() if v.ndim > 1 else v.item(i)
+        return out
+
+
+def info_blocks(
+    states: np.ndarray,
+    outputs: np.ndarray,
+    sim_time: np.ndarray,
+    ep: EpisodeState,
+    controls: bool = False,
+) -> InfoBlocks:
+    """The ``info`` entries of N vehicles; ``controls`` (the gear action mode) adds
+    ``gear``, ``steer`` and ``throttle``."""
+    s, o = states, outputs
+    lost = ep.loss_of_control != None  # noqa: E711 (object array of str/None)
+    floats = np.empty((len(FLOATS), s.shape[0]))
+    float_block(
+        s, o, sim_time, ep.progress, ep.lateral_error, ep.target_speed, lost, floats, *ep.reward
+    )
+    columns = {
+        "track_speed": s[:, L.BELTS],
+        "track_slip": o[:, L.TRACK_SLIP],
+        "station_forces": o[:, L.STATION_FORCES],
+        "friction_under_tracks": o[:, L.TRACK_MU],
+        "loss_of_control": ep.loss_of_control,
+        "cone_strike": ep.cone_strike,
+        "failure": failures(ep, lost),
+        "is_success": ep.is_success,
+    }
+    keys = ORDER
+    if controls:
+        columns.update(gear=ep.gear, steer=ep.steer, throttle=ep.throttle)
+        keys += CONTROLS
+    return InfoBlocks(floats, columns, keys + REWARD_TERMS)
 
 
 def batch_info(
@@ -23,47 +129,42 @@ def batch_info(
 ) -> dict[str, np.ndarray]:
     """The ``info`` entries of N vehicles: fresh arrays, leading axis N; ``controls``
     (the gear action mode) adds ``gear``, ``steer`` and ``throttle``."""
-    s, o = states, outputs
-    info = {
-        "x": s[:, L.X].copy(),
-        "y": s[:, L.Y].copy(),
-        "z": s[:, L.Z].copy(),
-        "yaw": s[:, L.PSI].copy(),
-        "roll": s[:, L.PHI].copy(),
-        "pitch": s[:, L.THETA].copy(),
-        "u": s[:, L.U].copy(),
-        "v": s[:, L.V].copy(),
-        "yaw_rate": s[:, L.R].copy(),
-        "speed": np.hypot(s[:, L.U], s[:, L.V]),
-        "side_slip": o[:, L.SIDE_SLIP].copy(),
-        "lat_accel": o[:, L.LAT_ACCEL].copy(),
-        "track_speed": s[:, L.BELTS].copy(),
-        "track_slip": o[:, L.TRACK_SLIP].copy(),
-        "station_forces": o[:, L.STATION_FORCES].copy(),
-        "friction_under_tracks": o[:, L.TRACK_MU].copy(),
-        "progress": ep.progress.copy(),
-        "lateral_error": ep.lateral_error.copy(),
-        "sim_time": sim_time.copy(),
-        "target_speed": ep.target_speed.copy(),
-        # progress over time so far: the pace actually kept (0 at the start)
-        "mean_speed": np.divide(
-            ep.progress, sim_time, out=np.zeros_like(ep.progress), where=sim_time > 0
-        ),
-        "loss_of_control": ep.loss_of_control.copy(),
-        "cone_strike": ep.cone_strike.copy(),
-        "failure": failures(ep),
-        "is_success": ep.is_success.copy(),
-        "cost": (ep.loss_of_control != None).astype(np.float64),  # noqa: E711 (str/None)
-    }
-    if controls:
-        info.update(gear=ep.gear.copy(), steer=ep.steer.copy(), throttle=ep.throttle.copy())
-    info.update(ep.reward.as_info())
-    return info
+    return info_blocks(states, outputs, sim_time, ep, controls).arrays()
 
 
-def failures(ep: EpisodeState) -> np.ndarray:
+@njit(cache=True)
+def float_block(
+    states, outputs, sim_time, progress, lateral_error, target_speed, lost, out, *reward
+):
+    """The float block ``out`` (len(FLOATS), N) of N vehicles: the state's and the
+    outputs' entries, ``speed`` [m/s] (the horizontal body velocity's magnitude),
+    ``progress``, ``lateral_error``, ``sim_time``, ``target_speed``, ``mean_speed``
+    (progress over time so far: the pace actually kept, 0 at the start), ``cost``
+    (1.0 where control was lost, ``lost`` (N,) bool) and the ``reward`` terms (each (N,))."""
+    for b in range(states.shape[0]):
+        for j in range(_STATE_ROWS.size):
+            out[_STATE_ROWS[j], b] = states[b, _STATE_COLS[j]]
+        for j in range(_OUTPUT_ROWS.size):
+            out[_OUTPUT_ROWS[j], b] = outputs[b, _OUTPUT_COLS[j]]
+        out[SPEED, b] = np.hypot(states[b, L.U], states[b, L.V])
+        out[PROGRESS, b] = progress[b]
+        out[LATERAL_ERROR, b] = lateral_error[b]
+        out[SIM_TIME, b] = sim_time[b]
+        out[TARGET_SPEED, b] = target_speed[b]
+        out[MEAN_SPEED, b] = progress[b] / sim_time[b] if sim_time[b] > 0 else 0.0
+        out[COST, b] = 1.0 if lost[b] else 0.0
+        row = REWARD0
+        for term in reward:
+            out[row, b] = term[b]
+            row += 1
+
+
+def failures(ep: EpisodeState, lost: np.ndarray | None = None) -> np.ndarray:
     """(N,) object: the step's failure, its loss-of-control kind (those come first), else
-    ``"cone_strike"`` on a cone strike, else None."""
+    ``"cone_strike"`` on a cone strike, else None. ``lost``: ``loss_of_control != None``
+    if already at hand."""
+    if lost is None:
+        lost = ep.loss_of_control != None  # noqa: E711 (str/None)
     out = ep.loss_of_control.copy()
-    out[ep.cone_strike & (out == None)] = "cone_strike"  # noqa: E711 (str/None)
+    out[ep.cone_strike & ~lost] = "cone_strike"
     return out

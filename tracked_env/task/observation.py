@@ -14,6 +14,7 @@ from functools import partial
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
 from ..actions import belt_scale
 from ..config import EnvConfig
@@ -149,11 +150,85 @@ def observation_table(cfg: EnvConfig) -> list[tuple[str, str, float]]:
     return [(r.name, r.unit, r.scale) for r in observation_rows(cfg)]
 
 
+#: Where a row of an :class:`ObsPlan` reads its quantity; the kernel gathers the first three.
+FROM_STATE, FROM_OUTPUT, FROM_CURVATURE, FROM_EPISODE, FROM_GETTER = range(5)
+
+
+class ObsPlan(NamedTuple):
+    """The rows of an observation as a gathering plan: what each getter reads, found
+    once, so a step gathers the state, output and curvature entries in one kernel call
+    and sets the episode entries (and any other getter's) in Python."""
+
+    source: np.ndarray  # (D,) int: FROM_* of each row
+    index: np.ndarray  # (D,) int: the row's column in its source (-1: none)
+    scale: np.ndarray  # (D,) the rows' scales
+    episode: tuple[tuple[int, str], ...]  # (row, EpisodeState field) of FROM_EPISODE rows
+    getters: tuple[tuple[int, Getter], ...]  # (row, getter) of FROM_GETTER rows
+
+    @classmethod
+    def of(cls, rows: tuple[ObsRow, ...]) -> ObsPlan:
+        source, index, episode, getters = [], [], [], []
+        kinds = {_state_entry: FROM_STATE, _output_entry: FROM_OUTPUT}
+        kinds[_curvature_entry] = FROM_CURVATURE
+        for j, r in enumerate(rows):
+            g = r.get
+            func = (
+                g.func if isinstance(g, partial) and len(g.args) == 1 and not g.keywords else None
+            )
+            if func in kinds:
+                source.append(kinds[func])
+                index.append(g.args[0])
+                continue
+            source.append(FROM_EPISODE if func is _episode_entry else FROM_GETTER)
+            index.append(-1)
+            if func is _episode_entry:
+                episode.append((j, g.args[0]))
+            else:
+                getters.append((j, g))
+        return cls(
+            np.array(source, dtype=np.int64),
+            np.array(index, dtype=np.int64),
+            np.array([r.scale for r in rows], dtype=np.float64),
+            tuple(episode),
+            tuple(getters),
+        )
+
+    def observe(self, states: np.ndarray, outputs: np.ndarray, ep: EpisodeState) -> np.ndarray:
+        """Observations (N, D) float32: each row's quantity divided by its scale."""
+        cols = np.empty((states.shape[0], self.source.size))
+        gather(states, outputs, ep.curvature, self.source, self.index, cols)
+        for j, name in self.episode:
+            cols[:, j] = getattr(ep, name)  # as _episode_entry: cast to float
+        for j, get in self.getters:
+            cols[:, j] = get(states, outputs, ep)
+        cols /= self.scale
+        return cols.astype(np.float32)
+
+
+@njit(cache=True)
+def gather(states, outputs, curvature, source, index, out):
+    """``out[b, j]`` = row j's quantity of vehicle b for the rows read from the states
+    (N, NX), the outputs (N, NOUT) or the curvature preview (N, P) (``source[j]``
+    FROM_STATE, FROM_OUTPUT, FROM_CURVATURE; ``index[j]`` its column); other rows are
+    left as they are."""
+    for b in range(states.shape[0]):
+        for j in range(source.shape[0]):
+            k = source[j]
+            if k == FROM_STATE:
+                out[b, j] = states[b, index[j]]
+            elif k == FROM_OUTPUT:
+                out[b, j] = outputs[b, index[j]]
+            elif k == FROM_CURVATURE:
+                out[b, j] = curvature[b, index[j]]
+
+
 def observe(
-    rows: tuple[ObsRow, ...], states: np.ndarray, outputs: np.ndarray, ep: EpisodeState
+    rows: tuple[ObsRow, ...] | ObsPlan,
+    states: np.ndarray,
+    outputs: np.ndarray,
+    ep: EpisodeState,
 ) -> np.ndarray:
-    """Observations (N, D) float32: each row's quantity divided by its scale."""
-    cols = np.empty((states.shape[0], len(rows)))
-    for j, r in enumerate(rows):
-        cols[:, j] = r.get(states, outputs, ep)
-    return (cols / np.array([r.scale for r in rows])).astype(np.float32)
+    """Observations (N, D) float32: each row's quantity divided by its scale (``rows``
+    or their :class:`ObsPlan`, which a caller stepping often makes once)."""
+    plan = rows if isinstance(rows, ObsPlan) else ObsPlan.of(rows)
+    return plan.observe(states, outputs, ep)

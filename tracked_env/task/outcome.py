@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
 from .. import course as C
 from ..config import EnvConfig
@@ -24,6 +25,16 @@ class Outcome(NamedTuple):
     strike: np.ndarray  # bool: a cone struck at this step
     first_strike: np.ndarray  # bool: the episode's first cone strike (penalised once)
     had_strike: np.ndarray  # bool: a cone struck at this or an earlier step
+
+
+#: Row of each :class:`Outcome` field in the kernel's (7, N) output.
+FIRST_LOSS, HAD_LOSS, IS_SUCCESS, TERMINATED, STRIKE, FIRST_STRIKE, HAD_STRIKE = (
+    Outcome._fields.index(f)
+    for f in (
+        "first_loss", "had_loss", "is_success", "terminated", "strike", "first_strike",
+        "had_strike",
+    )
+)  # fmt: skip
 
 
 def judge_step(
@@ -53,16 +64,41 @@ def judge_step(
     course (never on open ground). Success is reaching the end with neither.
     """
     lost = loss_of_control != None  # noqa: E711 (object array of str/None)
-    first_loss = lost & ~had_loss
-    had_loss = had_loss | lost
     n = lost.shape[0]
-    strike = np.zeros(n, dtype=bool) if strike is None else strike
-    had_strike = np.zeros(n, dtype=bool) if had_strike is None else had_strike
-    first_strike = strike & ~had_strike
-    had_strike = had_strike | strike
-    reached_end = (progress >= C.course_length(courses)) & (cfg.course.kind != "open")
-    finished = reached_end & ~had_loss & ~had_strike
-    stop_on_loss = lost & cfg.events.terminate_on_loss_of_control
-    stop_on_strike = strike & cfg.events.terminate_on_cone_strike
-    terminated = stop_on_loss | (loss_of_control == "numerical") | reached_end | stop_on_strike
-    return Outcome(first_loss, had_loss, finished, terminated, strike, first_strike, had_strike)
+    out = np.empty((len(Outcome._fields), n), dtype=np.bool_)
+    judge(
+        lost, loss_of_control == "numerical", had_loss, progress, C.course_length(courses),
+        cfg.course.kind != "open", cfg.events.terminate_on_loss_of_control,
+        cfg.events.terminate_on_cone_strike,
+        np.zeros(n, dtype=bool) if strike is None else strike,
+        np.zeros(n, dtype=bool) if had_strike is None else had_strike, out,
+    )  # fmt: skip
+    return Outcome(*out)
+
+
+@njit(cache=True)
+def judge(
+    lost, numerical, had_loss, progress, length, has_end, stop_on_loss, stop_on_strike,
+    strike, had_strike, out,
+):  # fmt: skip
+    """The rules of :func:`judge_step` for each vehicle b, into ``out`` (7, N), one row
+    per :class:`Outcome` field in its order. ``lost`` / ``numerical``: (N,) bool, control
+    lost / a numerical failure at this step; ``length`` (N,) [m] the courses' finish;
+    ``has_end``: not open ground; ``stop_on_loss`` / ``stop_on_strike``: the events'
+    ``terminate_on_*`` switches."""
+    for b in range(lost.shape[0]):
+        ever_lost = had_loss[b] or lost[b]
+        ever_struck = had_strike[b] or strike[b]
+        reached_end = has_end and progress[b] >= length[b]
+        out[FIRST_LOSS, b] = lost[b] and not had_loss[b]
+        out[HAD_LOSS, b] = ever_lost
+        out[IS_SUCCESS, b] = reached_end and not ever_lost and not ever_struck
+        out[TERMINATED, b] = (
+            (lost[b] and stop_on_loss)
+            or numerical[b]
+            or reached_end
+            or (strike[b] and stop_on_strike)
+        )
+        out[STRIKE, b] = strike[b]
+        out[FIRST_STRIKE, b] = strike[b] and not had_strike[b]
+        out[HAD_STRIKE, b] = ever_struck

@@ -36,6 +36,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
 from ..config import EnvConfig
 
@@ -70,7 +71,9 @@ class RewardTerms(NamedTuple):
 
     def total(self) -> np.ndarray:
         """The reward (N,): the terms summed in :data:`REWARD_TERMS` order."""
-        return sum(self)
+        out = np.empty(self[0].shape[0])
+        sum_terms(out, *self)
+        return out
 
     def as_info(self) -> dict[str, np.ndarray]:
         """The terms under their ``info`` names (copies)."""
@@ -103,21 +106,64 @@ def reward_terms(
     """
     rw = cfg.reward
     n = progress_gain.shape[0]
-    if cfg.course.kind == "open":
-        lateral = np.zeros(progress_gain.shape[0])
-    else:
-        half_w = 0.5 * cfg.course.road_width
-        lateral = -rw.lateral * (lateral_error / half_w) ** 2 * cfg.control_dt
-    at_pace = target_speed * cfg.control_dt  # [m] the progress the pace asks for in a step
-    kept = np.minimum(progress_gain, at_pace) / at_pace  # share of the pace kept, <= 1
-    return RewardTerms(
-        pace=-rw.pace * (1.0 - kept) * cfg.control_dt,
-        progress=rw.progress * np.minimum(progress_gain, at_pace) / target_speed,
-        overspeed=-rw.overspeed * np.maximum(progress_gain / at_pace - 1.0, 0.0) * cfg.control_dt,
-        lateral=lateral,
-        loss_of_control=-rw.loss_of_control * first_loss,
-        finish=rw.finish * finished,
-        # capped at the bonus: however late, finishing never scores below stopping
-        late=-np.minimum(rw.late * np.maximum(late_s, 0.0), rw.finish) * finished,
-        cone_strike=np.zeros(n) if first_strike is None else -rw.cone_strike * first_strike,
+    out = np.empty((len(REWARD_TERMS), n))
+    gated = first_strike is not None
+    terms_kernel(
+        progress_gain, target_speed, lateral_error, first_loss, finished, late_s,
+        first_strike if gated else np.zeros(n, dtype=bool), rw.pace, rw.progress,
+        rw.overspeed, rw.lateral, rw.loss_of_control, rw.finish, rw.late, rw.cone_strike,
+        0.5 * cfg.course.road_width, cfg.control_dt, cfg.course.kind != "open", gated, out,
+    )  # fmt: skip
+    return RewardTerms(*out)
+
+
+#: Row of each term in the kernel's (8, N) output.
+PACE, PROGRESS, OVERSPEED, LATERAL, LOSS_OF_CONTROL, FINISH, LATE, CONE_STRIKE = (
+    REWARD_TERMS.index(f"reward_{k}")
+    for k in (
+        "pace", "progress", "overspeed", "lateral", "loss_of_control", "finish", "late",
+        "cone_strike",
     )
+)  # fmt: skip
+
+
+@njit(cache=True)
+def terms_kernel(
+    gain, target, lateral_error, first_loss, finished, late_s, first_strike, w_pace,
+    w_progress, w_overspeed, w_lateral, w_loss, w_finish, w_late, w_strike, half_width,
+    dt, has_centreline, gated, out,
+):  # fmt: skip
+    """The terms of :func:`reward_terms` for each vehicle b, into ``out`` (8, N), one row
+    per term in :data:`REWARD_TERMS` order. ``w_*``: :class:`RewardConfig`'s weights;
+    ``half_width`` [m] the road's half width; ``dt`` [s] the control step;
+    ``has_centreline``: not open ground (else no lateral term); ``gated``: a course
+    with cones (else no cone-strike term). Written as the NumPy expressions they
+    replace, operation for operation, so the floats are the same."""
+    for b in range(gain.shape[0]):
+        at_pace = target[b] * dt  # [m] the progress the pace asks for in a step
+        made = np.minimum(gain[b], at_pace)  # [m] the progress counted, at most the pace
+        out[PACE, b] = -w_pace * (1.0 - made / at_pace) * dt
+        out[PROGRESS, b] = w_progress * made / target[b]
+        out[OVERSPEED, b] = -w_overspeed * np.maximum(gain[b] / at_pace - 1.0, 0.0) * dt
+        if has_centreline:
+            r = lateral_error[b] / half_width
+            out[LATERAL, b] = -w_lateral * (r * r) * dt
+        else:
+            out[LATERAL, b] = 0.0
+        out[LOSS_OF_CONTROL, b] = -w_loss * (1.0 if first_loss[b] else 0.0)
+        done = 1.0 if finished[b] else 0.0
+        out[FINISH, b] = w_finish * done
+        # capped at the bonus: however late, finishing never scores below stopping
+        out[LATE, b] = -np.minimum(w_late * np.maximum(late_s[b], 0.0), w_finish) * done
+        out[CONE_STRIKE, b] = -w_strike * (1.0 if first_strike[b] else 0.0) if gated else 0.0
+
+
+@njit(cache=True)
+def sum_terms(out, *terms):
+    """``out`` (N,) = the (N,) ``terms`` summed one after another, from 0 (Python's
+    ``sum``, whose floats the reward has always had)."""
+    for b in range(out.shape[0]):
+        t = 0.0
+        for term in terms:
+            t += term[b]
+        out[b] = t
