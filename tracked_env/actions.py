@@ -41,6 +41,8 @@ from .physics import gear_table
 from .physics.driveline import (  # noqa: F401 (differential_speeds: the law, re-exported)
     differential_speeds,
     differential_speeds_unchecked,
+    differential_split,
+    variable_split,
     variable_steer_speeds,
 )
 
@@ -55,16 +57,31 @@ def steer_positions(cfg: EnvConfig) -> int:
 
 def gear_nvec(cfg: EnvConfig) -> np.ndarray:
     """The gear action's index counts: (7 gears, steer positions, throttle levels)."""
-    return np.array([7, steer_positions(cfg), cfg.throttle_levels], dtype=np.int64)
+    return _gear_nvec(steer_positions(cfg), cfg.throttle_levels).copy()
+
+
+@lru_cache(maxsize=16)
+def _gear_nvec(steer_positions: int, throttle_levels: int) -> np.ndarray:
+    out = np.array([7, steer_positions, throttle_levels], dtype=np.int64)
+    out.setflags(write=False)
+    return out
 
 
 def steer_fractions(cfg: EnvConfig) -> np.ndarray:
     """(S,) the steer fraction of each steer index: +1 full left (index 0) to -1 full
-    right; the fixed steer's are its signs (int), +1, 0, -1."""
-    if cfg.steering != "variable":
-        return STEER_SIGN
-    last = cfg.steer_levels - 1
-    return (last - 2.0 * np.arange(cfg.steer_levels)) / last  # exact 0 in the middle
+    right; the fixed steer's are its signs (int), +1, 0, -1. Read-only."""
+    return _steer_fractions(cfg.steering, cfg.steer_levels)
+
+
+@lru_cache(maxsize=16)
+def _steer_fractions(steering: str, steer_levels: int) -> np.ndarray:
+    if steering != "variable":
+        out = STEER_SIGN.copy()
+    else:
+        last = steer_levels - 1
+        out = (last - 2.0 * np.arange(steer_levels)) / last  # exact 0 in the middle
+    out.setflags(write=False)
+    return out
 
 
 def action_space(cfg: EnvConfig) -> spaces.Space:
@@ -99,7 +116,7 @@ def check_actions(actions, cfg: EnvConfig, n: int, single: bool) -> np.ndarray:
                 f"gear action must be whole indices, got {np.asarray(actions).tolist()}"
             )
     a = a.astype(np.int64)
-    high = gear_nvec(cfg)
+    high = _gear_nvec(steer_positions(cfg), cfg.throttle_levels)
     first = first_out_of_range(a, high)
     if first >= 0:
         row, col = divmod(first, k)
@@ -176,19 +193,40 @@ def command(actions: np.ndarray, cfg: EnvConfig) -> Command:
         clipped_belts(actions, cfg.max_track_speed, belts)
         return Command(belts, None, None, None)
     top, ratio = gear_arrays(cfg.third_gear_ratio)
-    gear_idx, steer_idx, level = actions[:, 0], actions[:, 1], actions[:, 2]
-    steer = steer_fractions(cfg)[steer_idx]
-    throttle = level / (cfg.throttle_levels - 1)
-    mean = throttle * top[gear_idx]
+    n = actions.shape[0]
+    fractions = steer_fractions(cfg)
+    belts, gear = np.empty((n, 2)), np.empty(n, dtype=np.int64)
+    steer, throttle = np.empty(n, dtype=fractions.dtype), np.empty(n)
     # indices checked by check_actions, ratios from Table 1: no re-check
-    if cfg.steering == "fixed" and cfg.steer_authority == 1.0:
-        left, right = differential_speeds_unchecked(mean, ratio[gear_idx], steer)
-    else:
-        left, right = variable_steer_speeds(mean, ratio[gear_idx], steer, cfg.steer_authority)
-    belts = np.empty((actions.shape[0], 2))
-    belts[:, 0] = left
-    belts[:, 1] = right
-    return Command(belts, gear_idx + 1, steer, throttle)
+    fixed = cfg.steering == "fixed" and cfg.steer_authority == 1.0
+    gear_belts(
+        actions, top, ratio, fractions, cfg.throttle_levels, cfg.steer_authority, fixed,
+        belts, gear, steer, throttle,
+    )  # fmt: skip
+    return Command(belts, gear, steer, throttle)
+
+
+@njit(cache=True)
+def gear_belts(
+    actions, top, ratio, fractions, levels, authority, fixed, belts, gear, steer, throttle
+):
+    """The gear command of each checked action (N, 3) into ``belts`` (N, 2) [m/s],
+    ``gear`` (1..7), ``steer`` (its fraction, ``fractions[index]``) and ``throttle``
+    (``index / (levels - 1)``): mean speed = throttle x the gear's top speed ``top``
+    [m/s], split at its steer ratio ``ratio`` by the fixed steer's law (``fixed``) or
+    the variable one's at ``authority``."""
+    for i in range(actions.shape[0]):
+        g = actions[i, 0]
+        s = fractions[actions[i, 1]]
+        t = actions[i, 2] / (levels - 1)
+        mean = t * top[g]
+        if fixed:
+            belts[i, 0], belts[i, 1] = differential_split(mean, ratio[g], s)
+        else:
+            belts[i, 0], belts[i, 1] = variable_split(mean, ratio[g], s, authority)
+        gear[i] = g + 1
+        steer[i] = s
+        throttle[i] = t
 
 
 @njit(cache=True)

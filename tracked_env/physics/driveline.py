@@ -11,6 +11,7 @@ gear env's action mapping (``tracked_env.actions``) and the validation manoeuvre
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 
 def differential_speeds(mean_speed, steer_ratio, steer):
@@ -34,12 +35,56 @@ def differential_speeds(mean_speed, steer_ratio, steer):
 
 
 def differential_speeds_unchecked(mean: np.ndarray, n: np.ndarray, steer: np.ndarray):
-    """:func:`differential_speeds` for arrays already checked (the env's hot path)."""
+    """:func:`differential_speeds` for arrays already checked: (left, right) arrays of
+    the inputs' broadcast shape (:func:`differential_split` of each element)."""
+    (mean, n, steer), shape = _flat_broadcast(
+        np.asarray(mean, dtype=np.float64), np.asarray(n, dtype=np.float64), steer
+    )
+    left, right = np.empty(mean.size), np.empty(mean.size)
+    _differential_all(mean, n, steer, left, right)
+    return left.reshape(shape), right.reshape(shape)
+
+
+@njit(cache=True)
+def differential_split(mean, n, steer):
+    """(left, right) [m/s] of the controlled-differential steer, one vehicle: the law of
+    :func:`differential_speeds` (``steer`` > 0 left, < 0 right, else straight)."""
     outer = 2.0 * n / (n + 1.0) * mean
     inner = 2.0 / (n + 1.0) * mean
-    left = np.where(steer > 0, inner, np.where(steer < 0, outer, mean))
-    right = np.where(steer > 0, outer, np.where(steer < 0, inner, mean))
-    return left, right
+    if steer > 0:
+        return inner, outer
+    if steer < 0:
+        return outer, inner
+    return mean, mean
+
+
+@njit(cache=True)
+def variable_split(mean, n, fraction, authority):
+    """(left, right) [m/s] of the infinitely variable steer, one vehicle: the law of
+    :func:`variable_steer_speeds`, the fixed steer's floats where it is the fixed steer."""
+    s = float(fraction)
+    if s == 0.0 or (abs(s) == 1.0 and authority == 1.0):
+        return differential_split(mean, n, np.sign(s))
+    half = s * authority * (n - 1.0) / (n + 1.0) * mean  # dV / 2
+    return mean - half, mean + half
+
+
+@njit(cache=True)
+def _differential_all(mean, n, steer, left, right):
+    for i in range(mean.shape[0]):
+        left[i], right[i] = differential_split(mean[i], n[i], steer[i])
+
+
+@njit(cache=True)
+def _variable_all(mean, n, fraction, authority, left, right):
+    for i in range(mean.shape[0]):
+        left[i], right[i] = variable_split(mean[i], n[i], fraction[i], authority)
+
+
+def _flat_broadcast(*arrays) -> tuple[list[np.ndarray], tuple[int, ...]]:
+    """The arrays broadcast together, each flattened (contiguous), and their shape."""
+    full = np.broadcast_arrays(*(np.asarray(a) for a in arrays))
+    return [np.ascontiguousarray(a).reshape(-1) for a in full], full[0].shape
 
 
 def variable_steer_speeds(mean_speed, steer_ratio, fraction, authority=1.0):
@@ -64,13 +109,11 @@ def variable_steer_speeds(mean_speed, steer_ratio, fraction, authority=1.0):
     the TN15X's; no limit on it is modelled). Arrays broadcast together; no checks
     (the env's config checked ``A > 0``, its action mapping ``|s| <= 1``).
     """
-    mean = np.asarray(mean_speed, dtype=np.float64)
-    n = np.asarray(steer_ratio, dtype=np.float64)
-    s = np.asarray(fraction, dtype=np.float64)
-    half = s * authority * (n - 1.0) / (n + 1.0) * mean  # dV / 2
-    left, right = mean - half, mean + half
-    exact = (s == 0.0) | ((np.abs(s) == 1.0) & (authority == 1.0))
-    if np.any(exact):
-        fixed_l, fixed_r = differential_speeds_unchecked(mean, n, np.sign(s))
-        left, right = np.where(exact, fixed_l, left), np.where(exact, fixed_r, right)
-    return left, right
+    (mean, n, s), shape = _flat_broadcast(
+        np.asarray(mean_speed, dtype=np.float64),
+        np.asarray(steer_ratio, dtype=np.float64),
+        np.asarray(fraction, dtype=np.float64),
+    )
+    left, right = np.empty(mean.size), np.empty(mean.size)
+    _variable_all(mean, n, s, float(authority), left, right)
+    return left.reshape(shape), right.reshape(shape)
