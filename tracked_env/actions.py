@@ -28,7 +28,6 @@ and the one mapping from an action to belt commands.
 
 from __future__ import annotations
 
-import math
 from functools import lru_cache
 from typing import NamedTuple
 
@@ -41,10 +40,10 @@ from .physics import gear_table
 from .physics.driveline import (  # noqa: F401 (differential_speeds: the law, re-exported)
     differential_speeds,
     differential_speeds_unchecked,
-    differential_split,
-    variable_split,
+    gear_speeds,
     variable_steer_speeds,
 )
+from .physics.simulator import all_finite
 
 #: Steer index of the gear action -> steer sign (+1 left turn, ISO 8855).
 STEER_SIGN = np.array([1, 0, -1])
@@ -129,15 +128,6 @@ def check_actions(actions, cfg: EnvConfig, n: int, single: bool) -> np.ndarray:
 
 
 @njit(cache=True)
-def all_finite(a):
-    """Whether every entry of the 2-D float array ``a`` is finite (no NaN, no inf)."""
-    for v in a.flat:
-        if not math.isfinite(v):
-            return False
-    return True
-
-
-@njit(cache=True)
 def first_out_of_range(a, high):
     """The flat index of the first entry of ``a`` (N, k) outside ``0 .. high[j] - 1``
     (its column's count), or -1 if none is."""
@@ -186,47 +176,22 @@ def command(actions: np.ndarray, cfg: EnvConfig) -> Command:
     fraction x the gear's maximum speed, split at the gear's steer ratio by the steer
     fraction of the steer index (:func:`steer_fractions`): the fixed steer's
     :func:`differential_speeds`, of which :func:`variable_steer_speeds` is the
-    proportional generalisation (the same floats at fractions +1, 0, -1 and A = 1).
+    proportional generalisation (the same floats at fractions +1, 0, -1 and A = 1);
+    :func:`~tracked_env.physics.driveline.gear_speeds` applies them.
     """
     if cfg.action_mode == "tracks":
         belts = np.empty(actions.shape)
         clipped_belts(actions, cfg.max_track_speed, belts)
         return Command(belts, None, None, None)
     top, ratio = gear_arrays(cfg.third_gear_ratio)
-    n = actions.shape[0]
-    fractions = steer_fractions(cfg)
-    belts, gear = np.empty((n, 2)), np.empty(n, dtype=np.int64)
-    steer, throttle = np.empty(n, dtype=fractions.dtype), np.empty(n)
+    gear_idx, steer_idx, level = actions[:, 0], actions[:, 1], actions[:, 2]
+    steer = steer_fractions(cfg)[steer_idx]
+    throttle = level / (cfg.throttle_levels - 1)
+    belts = np.empty((actions.shape[0], 2))
     # indices checked by check_actions, ratios from Table 1: no re-check
     fixed = cfg.steering == "fixed" and cfg.steer_authority == 1.0
-    gear_belts(
-        actions, top, ratio, fractions, cfg.throttle_levels, cfg.steer_authority, fixed,
-        belts, gear, steer, throttle,
-    )  # fmt: skip
-    return Command(belts, gear, steer, throttle)
-
-
-@njit(cache=True)
-def gear_belts(
-    actions, top, ratio, fractions, levels, authority, fixed, belts, gear, steer, throttle
-):
-    """The gear command of each checked action (N, 3) into ``belts`` (N, 2) [m/s],
-    ``gear`` (1..7), ``steer`` (its fraction, ``fractions[index]``) and ``throttle``
-    (``index / (levels - 1)``): mean speed = throttle x the gear's top speed ``top``
-    [m/s], split at its steer ratio ``ratio`` by the fixed steer's law (``fixed``) or
-    the variable one's at ``authority``."""
-    for i in range(actions.shape[0]):
-        g = actions[i, 0]
-        s = fractions[actions[i, 1]]
-        t = actions[i, 2] / (levels - 1)
-        mean = t * top[g]
-        if fixed:
-            belts[i, 0], belts[i, 1] = differential_split(mean, ratio[g], s)
-        else:
-            belts[i, 0], belts[i, 1] = variable_split(mean, ratio[g], s, authority)
-        gear[i] = g + 1
-        steer[i] = s
-        throttle[i] = t
+    gear_speeds(gear_idx, steer, throttle, top, ratio, cfg.steer_authority, fixed, belts)
+    return Command(belts, gear_idx + 1, steer, throttle)
 
 
 @njit(cache=True)

@@ -32,6 +32,12 @@ KIND_OF_CODE = np.array([None, *LOC_KINDS], dtype=object)
 NUMERICAL, ROLLOVER, SPIN_OUT, ROAD_DEPARTURE = (
     1 + LOC_KINDS.index(k) for k in ("numerical", "rollover", "spin_out", "road_departure")
 )
+#: What :func:`loss_codes` reads: the outputs' status, least side load, peak roll, pitch
+#: and side slip, the states' u and v, and the status code of a good step. Passed as an
+#: argument, not read as globals: numba's cache would keep the values of another file.
+LOSS_COLUMNS = np.array(
+    [L.STATUS, L.MIN_SIDE_LOAD, L.PEAK_ROLL, L.PEAK_PITCH, L.PEAK_SIDE_SLIP, L.U, L.V, L.STATUS_OK]
+)
 
 
 def loss_of_control(
@@ -67,27 +73,29 @@ def loss_of_control(
             departed = np.abs(lateral_error) > road_half_width
     codes = np.empty(n, dtype=np.int64)
     loss_codes(
-        states, outputs, np.asarray(departed, dtype=bool), events.rollover_roll,
+        states, outputs, np.asarray(departed, dtype=bool), LOSS_COLUMNS, events.rollover_roll,
         events.rollover_pitch, events.spin_out_side_slip, events.spin_out_min_speed, codes,
     )  # fmt: skip
     return KIND_OF_CODE[codes]
 
 
 @njit(cache=True)
-def loss_codes(states, outputs, departed, max_roll, max_pitch, max_side_slip, min_speed, out):
+def loss_codes(
+    states, outputs, departed, columns, max_roll, max_pitch, max_side_slip, min_speed, out
+):  # fmt: skip
     """The loss-of-control kind of each vehicle b as a code into :data:`KIND_OF_CODE`
     (0: in control); the rules of :func:`loss_of_control`, the highest-priority kind
-    that holds. ``max_roll``, ``max_pitch``, ``max_side_slip`` [rad] and ``min_speed``
-    [m/s] are :class:`~tracked_env.config.EventConfig`'s thresholds."""
+    that holds. ``columns``: :data:`LOSS_COLUMNS`; ``max_roll``, ``max_pitch``,
+    ``max_side_slip`` [rad] and ``min_speed`` [m/s]: the
+    :class:`~tracked_env.config.EventConfig` thresholds."""
+    status, side_load, roll, pitch, slip, u, v, ok = columns
     for b in range(states.shape[0]):
         o = outputs[b]
-        if o[L.STATUS] != L.STATUS_OK:
+        if o[status] != ok:
             out[b] = NUMERICAL
-        elif o[L.MIN_SIDE_LOAD] <= 0.0 or o[L.PEAK_ROLL] > max_roll or o[L.PEAK_PITCH] > max_pitch:
+        elif o[side_load] <= 0.0 or o[roll] > max_roll or o[pitch] > max_pitch:
             out[b] = ROLLOVER
-        elif o[L.PEAK_SIDE_SLIP] > max_side_slip and (
-            np.hypot(states[b, L.U], states[b, L.V]) > min_speed
-        ):
+        elif o[slip] > max_side_slip and np.hypot(states[b, u], states[b, v]) > min_speed:
             out[b] = SPIN_OUT
         elif departed[b]:
             out[b] = ROAD_DEPARTURE

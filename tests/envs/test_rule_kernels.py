@@ -34,6 +34,7 @@ from tracked_env.task import (
     reward_terms,
 )
 from tracked_env.task.info import info_blocks
+from tracked_env.task.observation import ObsPlan, ObsRow
 from tracked_env.task.state import objects
 
 CFG = make_config("tracks")
@@ -380,3 +381,25 @@ def test_steer_laws_equal_their_twins(authority):
         assert same(a, b)
     scalar = variable_steer_speeds(3.61, 1.69, 0.5, authority)  # broadcasting 0-d inputs
     assert same(scalar[0], variable_twin(3.61, 1.69, 0.5, authority)[0])
+
+
+def test_observation_plan_of_any_rows_equals_its_twin():
+    """Rows the plan does not recognise (any getter) are called, and a table without
+    episode rows (the plan's placeholder) still gathers the rest."""
+    cfg = make_config("gear")
+    rng = np.random.default_rng(7)
+    states, outputs = random_vehicles(rng, 30)
+    ep = random_episode(rng, cfg, states, 30)
+    rows = observation_rows(cfg)
+    odd = ObsRow("u_squared", "m^2/s^2", 3.7, "a getter of its own", _u_squared)
+    for table in (
+        (*rows, odd),
+        (odd, *rows[:3]),  # no episode row
+        tuple(r for r in rows if r.name != "u"),
+    ):
+        assert same(observe(table, states, outputs, ep), observe_twin(table, states, outputs, ep))
+        assert ObsPlan.of(table).source.size == len(table)
+
+
+def _u_squared(s, o, ep):
+    return s[:, L.U] ** 2

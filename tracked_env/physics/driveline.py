@@ -70,6 +70,23 @@ def variable_split(mean, n, fraction, authority):
 
 
 @njit(cache=True)
+def gear_speeds(gear_index, steer, throttle, top, ratio, authority, fixed, out):
+    """Belt speeds ``out`` (N, 2) [m/s] of N vehicles in gears ``gear_index`` (0..6,
+    into the gears' top speeds ``top`` [m/s] and steer ratios ``ratio``) at steer
+    fractions ``steer`` and throttle fractions ``throttle``: the mean speed is the
+    throttle times the gear's top speed, split by the fixed steer's law (``fixed``:
+    :func:`differential_split`) or the variable steer's at ``authority``
+    (:func:`variable_split`)."""
+    for i in range(gear_index.shape[0]):
+        g = gear_index[i]
+        mean = throttle[i] * top[g]
+        if fixed:
+            out[i, 0], out[i, 1] = differential_split(mean, ratio[g], steer[i])
+        else:
+            out[i, 0], out[i, 1] = variable_split(mean, ratio[g], steer[i], authority)
+
+
+@njit(cache=True)
 def _differential_all(mean, n, steer, left, right):
     for i in range(mean.shape[0]):
         left[i], right[i] = differential_split(mean[i], n[i], steer[i])

@@ -12,6 +12,7 @@ from fractions import Fraction
 
 import numba
 import numpy as np
+from numba import njit
 
 from . import layout as L
 from .friction import FrictionMap, fill_slot, stack_maps
@@ -175,7 +176,9 @@ class VehicleBatch:
         """(N,) [s] each vehicle's time since its reset: its step count x ``control_dt``
         (see :func:`clock_ratio`), a fresh array."""
         p, q = self._clock
-        return self.steps * p / q
+        out = np.empty(self.n)
+        clock_times(self.steps, p, q, out)
+        return out
 
     def set_friction(self, friction: FrictionMap | Sequence[FrictionMap]) -> None:
         """One map for every vehicle, or one per vehicle (then :meth:`set_map` can
@@ -245,7 +248,7 @@ class VehicleBatch:
         cmd = np.ascontiguousarray(commands, dtype=np.float64)
         if cmd.shape != (self.n, L.NU):
             raise ValueError(f"commands must have shape ({self.n}, {L.NU}), got {cmd.shape}")
-        if not np.isfinite(cmd).all():  # checked before any vehicle moves
+        if not all_finite(cmd):  # checked before any vehicle moves
             bad = np.argwhere(~np.isfinite(cmd))[0]
             raise ValueError(
                 f"commands must be finite; commands[{bad[0]}, {bad[1]}] is {cmd[tuple(bad)]!r}"
@@ -256,12 +259,36 @@ class VehicleBatch:
             self.states, cmd, self.n_sub, *self.params,
             self.grids, self.metas, self.map_index, self.outputs,
         )  # fmt: skip
-        self.steps += 1
+        count_steps(self.steps)
         status = self.outputs[:, L.STATUS]
         if raise_on_blowup and status.any():
             bad = np.flatnonzero(status != L.STATUS_OK)
             raise NumericalBlowUp(bad, status[bad].astype(int))
         return self.outputs
+
+
+@njit(cache=True)
+def all_finite(a):
+    """Whether every entry of the float array ``a`` is finite (no NaN, no inf)."""
+    for v in a.flat:
+        if not math.isfinite(v):
+            return False
+    return True
+
+
+@njit(cache=True)
+def clock_times(steps, p, q, out):
+    """``out`` [s] = ``steps * p / q``: the times after ``steps`` (N,) control steps of
+    ``p / q`` s (:func:`clock_ratio`), as NumPy computes it, without its per-call cost."""
+    for i in range(steps.shape[0]):
+        out[i] = steps[i] * p / q
+
+
+@njit(cache=True)
+def count_steps(steps):
+    """``steps += 1`` in place (N,), without NumPy's per-call cost."""
+    for i in range(steps.shape[0]):
+        steps[i] += 1
 
 
 def derivative(

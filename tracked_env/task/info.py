@@ -45,10 +45,12 @@ ORDER = (
 )  # fmt: skip
 CONTROLS = ("gear", "steer", "throttle")
 
-_STATE_ROWS = np.array([FLOATS.index(k) for k, _ in STATE_FLOATS])
-_STATE_COLS = np.array([i for _, i in STATE_FLOATS])
-_OUTPUT_ROWS = np.array([FLOATS.index(k) for k, _ in OUTPUT_FLOATS])
-_OUTPUT_COLS = np.array([i for _, i in OUTPUT_FLOATS])
+#: (block row, column) of each entry read from the states, from the outputs, and the
+#: state columns of u and v (``speed``): passed to :func:`float_block` as arguments, not
+#: read as globals, since numba's cache would keep the layout's values of its day.
+STATE_READS = np.array([(FLOATS.index(k), i) for k, i in STATE_FLOATS])
+OUTPUT_READS = np.array([(FLOATS.index(k), i) for k, i in OUTPUT_FLOATS])
+SPEED_FROM = np.array([L.U, L.V])
 SPEED, PROGRESS, LATERAL_ERROR, SIM_TIME, TARGET_SPEED, MEAN_SPEED, COST, REWARD0 = (
     FLOATS.index(k)
     for k in (
@@ -63,16 +65,16 @@ class InfoBlocks(NamedTuple):
 
     ``floats`` (len(FLOATS), N) is fresh; ``columns`` holds the other entries by name,
     (N,) or (N, k), as views of the state, outputs and episode state (copied on the
-    way out); ``keys`` is the entries' order.
+    way out); ``template`` has every key, in order (:data:`TEMPLATES`).
     """
 
     floats: np.ndarray
     columns: dict[str, np.ndarray]
-    keys: tuple[str, ...]
+    template: dict[str, None]
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The batch ``info``: every entry a fresh array with leading axis N."""
-        out = dict.fromkeys(self.keys)
+        out = self.template.copy()
         out.update(zip(FLOATS, self.floats, strict=True))
         out.update((k, v.copy()) for k, v in self.columns.items())
         return out
@@ -81,11 +83,19 @@ class InfoBlocks(NamedTuple):
         """Vehicle ``i``'s ``info``: scalars as Python ``float`` / ``bool`` / ``int``,
         strings and None as they are, (k,) entries as fresh NumPy arrays (what
         ``tracked_env.envs.common.info_rows`` makes of :meth:`arrays`)."""
-        out = dict.fromkeys(self.keys)
+        out = self.template.copy()
         out.update(zip(FLOATS, self.floats[:, i].tolist(), strict=True))
         for k, v in self.columns.items():
             out[k] = v[i].copy() if v.ndim > 1 else v.item(i)
         return out
+
+
+#: Every ``info`` key in order, without and with the gear controls (the values are
+#: filled in: a copy of the template keeps the order).
+TEMPLATES = {
+    False: dict.fromkeys(ORDER + REWARD_TERMS),
+    True: dict.fromkeys(ORDER + CONTROLS + REWARD_TERMS),
+}
 
 
 def info_blocks(
@@ -101,8 +111,9 @@ def info_blocks(
     lost = ep.loss_of_control != None  # noqa: E711 (object array of str/None)
     floats = np.empty((len(FLOATS), s.shape[0]))
     float_block(
-        s, o, sim_time, ep.progress, ep.lateral_error, ep.target_speed, lost, floats, *ep.reward
-    )
+        s, o, STATE_READS, OUTPUT_READS, SPEED_FROM, sim_time, ep.progress, ep.lateral_error,
+        ep.target_speed, lost, floats, *ep.reward,
+    )  # fmt: skip
     columns = {
         "track_speed": s[:, L.BELTS],
         "track_slip": o[:, L.TRACK_SLIP],
@@ -113,11 +124,9 @@ def info_blocks(
         "failure": failures(ep, lost),
         "is_success": ep.is_success,
     }
-    keys = ORDER
     if controls:
         columns.update(gear=ep.gear, steer=ep.steer, throttle=ep.throttle)
-        keys += CONTROLS
-    return InfoBlocks(floats, columns, keys + REWARD_TERMS)
+    return InfoBlocks(floats, columns, TEMPLATES[bool(controls)])
 
 
 def batch_info(
@@ -134,19 +143,21 @@ def batch_info(
 
 @njit(cache=True)
 def float_block(
-    states, outputs, sim_time, progress, lateral_error, target_speed, lost, out, *reward
-):
+    states, outputs, state_reads, output_reads, speed_from, sim_time, progress, lateral_error,
+    target_speed, lost, out, *reward,
+):  # fmt: skip
     """The float block ``out`` (len(FLOATS), N) of N vehicles: the state's and the
-    outputs' entries, ``speed`` [m/s] (the horizontal body velocity's magnitude),
-    ``progress``, ``lateral_error``, ``sim_time``, ``target_speed``, ``mean_speed``
-    (progress over time so far: the pace actually kept, 0 at the start), ``cost``
-    (1.0 where control was lost, ``lost`` (N,) bool) and the ``reward`` terms (each (N,))."""
+    outputs' entries (``*_reads``: (row, column) pairs), ``speed`` [m/s] (the
+    magnitude of the body velocity's u and v, columns ``speed_from``), ``progress``,
+    ``lateral_error``, ``sim_time``, ``target_speed``, ``mean_speed`` (progress over
+    time so far: the pace actually kept, 0 at the start), ``cost`` (1.0 where control
+    was lost, ``lost`` (N,) bool) and the ``reward`` terms (each (N,))."""
     for b in range(states.shape[0]):
-        for j in range(_STATE_ROWS.size):
-            out[_STATE_ROWS[j], b] = states[b, _STATE_COLS[j]]
-        for j in range(_OUTPUT_ROWS.size):
-            out[_OUTPUT_ROWS[j], b] = outputs[b, _OUTPUT_COLS[j]]
-        out[SPEED, b] = np.hypot(states[b, L.U], states[b, L.V])
+        for j in range(state_reads.shape[0]):
+            out[state_reads[j, 0], b] = states[b, state_reads[j, 1]]
+        for j in range(output_reads.shape[0]):
+            out[output_reads[j, 0], b] = outputs[b, output_reads[j, 1]]
+        out[SPEED, b] = np.hypot(states[b, speed_from[0]], states[b, speed_from[1]])
         out[PROGRESS, b] = progress[b]
         out[LATERAL_ERROR, b] = lateral_error[b]
         out[SIM_TIME, b] = sim_time[b]

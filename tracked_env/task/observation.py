@@ -14,7 +14,7 @@ from functools import partial
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from numba import literal_unroll, njit
 
 from ..actions import belt_scale
 from ..config import EnvConfig
@@ -156,18 +156,19 @@ FROM_STATE, FROM_OUTPUT, FROM_CURVATURE, FROM_EPISODE, FROM_GETTER = range(5)
 
 class ObsPlan(NamedTuple):
     """The rows of an observation as a gathering plan: what each getter reads, found
-    once, so a step gathers the state, output and curvature entries in one kernel call
-    and sets the episode entries (and any other getter's) in Python."""
+    once, so that a step gathers every state, output, curvature and episode entry in
+    one kernel call (any other getter is called, as :func:`observe` always did)."""
 
     source: np.ndarray  # (D,) int: FROM_* of each row
     index: np.ndarray  # (D,) int: the row's column in its source (-1: none)
     scale: np.ndarray  # (D,) the rows' scales
-    episode: tuple[tuple[int, str], ...]  # (row, EpisodeState field) of FROM_EPISODE rows
+    episode: tuple[str, ...]  # the EpisodeState fields of the FROM_EPISODE rows, in order
+    episode_rows: np.ndarray  # (E,) int: their rows ([-1]: none, a placeholder)
     getters: tuple[tuple[int, Getter], ...]  # (row, getter) of FROM_GETTER rows
 
     @classmethod
     def of(cls, rows: tuple[ObsRow, ...]) -> ObsPlan:
-        source, index, episode, getters = [], [], [], []
+        source, index, episode, episode_rows, getters = [], [], [], [], []
         kinds = {_state_entry: FROM_STATE, _output_entry: FROM_OUTPUT}
         kinds[_curvature_entry] = FROM_CURVATURE
         for j, r in enumerate(rows):
@@ -182,7 +183,8 @@ class ObsPlan(NamedTuple):
             source.append(FROM_EPISODE if func is _episode_entry else FROM_GETTER)
             index.append(-1)
             if func is _episode_entry:
-                episode.append((j, g.args[0]))
+                episode.append(g.args[0])
+                episode_rows.append(j)
             else:
                 getters.append((j, g))
         return cls(
@@ -190,36 +192,47 @@ class ObsPlan(NamedTuple):
             np.array(index, dtype=np.int64),
             np.array([r.scale for r in rows], dtype=np.float64),
             tuple(episode),
+            np.array(episode_rows or [-1], dtype=np.int64),
             tuple(getters),
         )
 
     def observe(self, states: np.ndarray, outputs: np.ndarray, ep: EpisodeState) -> np.ndarray:
         """Observations (N, D) float32: each row's quantity divided by its scale."""
-        cols = np.empty((states.shape[0], self.source.size))
-        gather(states, outputs, ep.curvature, self.source, self.index, cols)
-        for j, name in self.episode:
-            cols[:, j] = getattr(ep, name)  # as _episode_entry: cast to float
+        n = states.shape[0]
+        obs = np.empty((n, self.source.size), dtype=np.float32)
+        fields = [getattr(ep, name) for name in self.episode] or [np.zeros(n)]
+        gather(
+            states, outputs, ep.curvature, self.source, self.index, self.scale,
+            self.episode_rows, obs, *fields,
+        )  # fmt: skip
         for j, get in self.getters:
-            cols[:, j] = get(states, outputs, ep)
-        cols /= self.scale
-        return cols.astype(np.float32)
+            obs[:, j] = np.asarray(get(states, outputs, ep), dtype=np.float64) / self.scale[j]
+        return obs
 
 
 @njit(cache=True)
-def gather(states, outputs, curvature, source, index, out):
-    """``out[b, j]`` = row j's quantity of vehicle b for the rows read from the states
-    (N, NX), the outputs (N, NOUT) or the curvature preview (N, P) (``source[j]``
-    FROM_STATE, FROM_OUTPUT, FROM_CURVATURE; ``index[j]`` its column); other rows are
-    left as they are."""
+def gather(states, outputs, curvature, source, index, scale, episode_rows, out, *episode):
+    """``out[b, j]`` (float32) = row j's quantity of vehicle b over ``scale[j]``, for
+    the rows read from the states (N, NX), the outputs (N, NOUT) or the curvature
+    preview (N, P) (``source[j]`` FROM_STATE, FROM_OUTPUT, FROM_CURVATURE; ``index[j]``
+    its column) and for the ``episode`` fields (each (N,), any number type) at rows
+    ``episode_rows``; the others are left to the caller. The quantity is taken as a
+    float64, divided, then rounded to float32: NumPy's ``(cols / scale).astype``."""
     for b in range(states.shape[0]):
         for j in range(source.shape[0]):
             k = source[j]
             if k == FROM_STATE:
-                out[b, j] = states[b, index[j]]
+                out[b, j] = states[b, index[j]] / scale[j]
             elif k == FROM_OUTPUT:
-                out[b, j] = outputs[b, index[j]]
+                out[b, j] = outputs[b, index[j]] / scale[j]
             elif k == FROM_CURVATURE:
-                out[b, j] = curvature[b, index[j]]
+                out[b, j] = curvature[b, index[j]] / scale[j]
+        e = 0
+        for field in literal_unroll(episode):
+            j = episode_rows[e]
+            if j >= 0:
+                out[b, j] = float(field[b]) / scale[j]
+            e += 1
 
 
 def observe(

@@ -65,11 +65,13 @@ def judge_step(
     """
     lost = loss_of_control != None  # noqa: E711 (object array of str/None)
     n = lost.shape[0]
+    stop_on_loss = cfg.events.terminate_on_loss_of_control
+    # where every loss of control ends the episode, a numerical one adds nothing
+    numerical = lost if stop_on_loss else loss_of_control == "numerical"
     out = np.empty((len(Outcome._fields), n), dtype=np.bool_)
     judge(
-        lost, loss_of_control == "numerical", had_loss, progress, C.course_length(courses),
-        cfg.course.kind != "open", cfg.events.terminate_on_loss_of_control,
-        cfg.events.terminate_on_cone_strike,
+        lost, numerical, had_loss, progress, C.course_length(courses),
+        cfg.course.kind != "open", stop_on_loss, cfg.events.terminate_on_cone_strike,
         np.zeros(n, dtype=bool) if strike is None else strike,
         np.zeros(n, dtype=bool) if had_strike is None else had_strike, out,
     )  # fmt: skip

@@ -39,5 +39,5 @@ def track_course(
             x.copy(), y.copy(), (yaw + np.pi) % (2 * np.pi) - np.pi, np.zeros((n, preview.size))
         )
     out = Tracking(np.empty(n), np.empty(n), np.empty(n), np.empty((n, preview.size)))
-    C.track_vehicles(courses, x.copy(), y.copy(), yaw.copy(), preview, *out)
+    C.track_vehicles(courses, x, y, yaw, preview, *out)
     return out
