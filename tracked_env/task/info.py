@@ -28,14 +28,22 @@ STATE_FLOATS = (
 )  # fmt: skip
 #: Scalar float entries read from the kernel outputs (N, NOUT): (name, output index).
 OUTPUT_FLOATS = (("side_slip", L.SIDE_SLIP), ("lat_accel", L.LAT_ACCEL))
-#: The float block's rows: the entries above, the ones :func:`float_block` computes
-#: or copies, and the reward terms.
+#: The scalar float entries: the ones above, the ones :func:`float_block` computes or
+#: copies, and the reward terms; the block's first rows, in this order.
 FLOATS = (
     *(k for k, _ in STATE_FLOATS),
     *(k for k, _ in OUTPUT_FLOATS),
     "speed", "progress", "lateral_error", "sim_time", "target_speed", "mean_speed", "cost",
     *REWARD_TERMS,
 )  # fmt: skip
+#: (N, k) float entries read from the states (N, NX) or the outputs (N, NOUT):
+#: (name, from the outputs, columns); the block's next rows, k each.
+VECTORS = (
+    ("track_speed", False, L.BELTS),
+    ("track_slip", True, L.TRACK_SLIP),
+    ("station_forces", True, L.STATION_FORCES),
+    ("friction_under_tracks", True, L.TRACK_MU),
+)
 #: The entries' order in ``info`` (DESIGN.md's); the gear controls come before the reward terms.
 ORDER = (
     "x", "y", "z", "yaw", "roll", "pitch", "u", "v", "yaw_rate", "speed", "side_slip",
@@ -45,11 +53,40 @@ ORDER = (
 )  # fmt: skip
 CONTROLS = ("gear", "steer", "throttle")
 
-#: (block row, column) of each entry read from the states, from the outputs, and the
-#: state columns of u and v (``speed``): passed to :func:`float_block` as arguments, not
-#: read as globals, since numba's cache would keep the layout's values of its day.
-STATE_READS = np.array([(FLOATS.index(k), i) for k, i in STATE_FLOATS])
-OUTPUT_READS = np.array([(FLOATS.index(k), i) for k, i in OUTPUT_FLOATS])
+
+def _vector_rows() -> tuple[tuple[str, slice], ...]:
+    rows, start = [], len(FLOATS)
+    for name, _, cols in VECTORS:
+        k = cols.stop - cols.start
+        rows.append((name, slice(start, start + k)))
+        start += k
+    return tuple(rows)
+
+
+#: The block rows of each (N, k) entry, and the block's size.
+VECTOR_ROWS = _vector_rows()
+BLOCK_ROWS = VECTOR_ROWS[-1][1].stop
+#: (block row, column) of each number read from the states and from the outputs, and
+#: the state columns of u and v (``speed``): passed to :func:`float_block` as
+#: arguments, not read as globals, since numba's cache would keep the layout of its day.
+STATE_READS = np.array(
+    [(FLOATS.index(k), i) for k, i in STATE_FLOATS]
+    + [
+        (r, c)
+        for (_, outputs, cols), (_, rows) in zip(VECTORS, VECTOR_ROWS, strict=True)
+        if not outputs
+        for r, c in zip(range(rows.start, rows.stop), range(L.NX)[cols], strict=True)
+    ]
+)
+OUTPUT_READS = np.array(
+    [(FLOATS.index(k), i) for k, i in OUTPUT_FLOATS]
+    + [
+        (r, c)
+        for (_, outputs, cols), (_, rows) in zip(VECTORS, VECTOR_ROWS, strict=True)
+        if outputs
+        for r, c in zip(range(rows.start, rows.stop), range(L.NOUT)[cols], strict=True)
+    ]
+)
 SPEED_FROM = np.array([L.U, L.V])
 SPEED, PROGRESS, LATERAL_ERROR, SIM_TIME, TARGET_SPEED, MEAN_SPEED, COST, REWARD0 = (
     FLOATS.index(k)
@@ -63,30 +100,34 @@ SPEED, PROGRESS, LATERAL_ERROR, SIM_TIME, TARGET_SPEED, MEAN_SPEED, COST, REWARD
 class InfoBlocks(NamedTuple):
     """The ``info`` entries of N vehicles, computed once.
 
-    ``floats`` (len(FLOATS), N) is fresh; ``columns`` holds the other entries by name,
-    (N,) or (N, k), as views of the state, outputs and episode state (copied on the
-    way out); ``template`` has every key, in order (:data:`TEMPLATES`).
+    ``block`` (BLOCK_ROWS, N) is fresh: the :data:`FLOATS`, then the :data:`VECTORS`
+    at their :data:`VECTOR_ROWS`; ``columns`` holds the other entries by name, (N,)
+    views of the episode state (copied on the way out); ``template`` has every key,
+    in order (:data:`TEMPLATES`).
     """
 
-    floats: np.ndarray
+    block: np.ndarray
     columns: dict[str, np.ndarray]
     template: dict[str, None]
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The batch ``info``: every entry a fresh array with leading axis N."""
         out = self.template.copy()
-        out.update(zip(FLOATS, self.floats, strict=True))
+        out.update(zip(FLOATS, self.block[: len(FLOATS)], strict=True))
+        out.update((k, self.block[rows].T.copy()) for k, rows in VECTOR_ROWS)
         out.update((k, v.copy()) for k, v in self.columns.items())
         return out
 
     def row(self, i: int) -> dict[str, Any]:
         """Vehicle ``i``'s ``info``: scalars as Python ``float`` / ``bool`` / ``int``,
-        strings and None as they are, (k,) entries as fresh NumPy arrays (what
-        ``tracked_env.envs.common.info_rows`` makes of :meth:`arrays`)."""
+        strings and None as they are, (k,) entries as NumPy arrays (views of this
+        block's column ``i``: no other reference to it is kept), what
+        ``tracked_env.envs.common.info_rows`` makes of :meth:`arrays`."""
+        col = self.block[:, i]
         out = self.template.copy()
-        out.update(zip(FLOATS, self.floats[:, i].tolist(), strict=True))
-        for k, v in self.columns.items():
-            out[k] = v[i].copy() if v.ndim > 1 else v.item(i)
+        out.update(zip(FLOATS, col[: len(FLOATS)].tolist(), strict=True))
+        out.update((k, col[rows]) for k, rows in VECTOR_ROWS)
+        out.update((k, v.item(i)) for k, v in self.columns.items())
         return out
 
 
@@ -109,16 +150,12 @@ def info_blocks(
     ``gear``, ``steer`` and ``throttle``."""
     s, o = states, outputs
     lost = ep.loss_of_control != None  # noqa: E711 (object array of str/None)
-    floats = np.empty((len(FLOATS), s.shape[0]))
+    block = np.empty((BLOCK_ROWS, s.shape[0]))
     float_block(
         s, o, STATE_READS, OUTPUT_READS, SPEED_FROM, sim_time, ep.progress, ep.lateral_error,
-        ep.target_speed, lost, floats, *ep.reward,
+        ep.target_speed, lost, block, *ep.reward,
     )  # fmt: skip
     columns = {
-        "track_speed": s[:, L.BELTS],
-        "track_slip": o[:, L.TRACK_SLIP],
-        "station_forces": o[:, L.STATION_FORCES],
-        "friction_under_tracks": o[:, L.TRACK_MU],
         "loss_of_control": ep.loss_of_control,
         "cone_strike": ep.cone_strike,
         "failure": failures(ep, lost),
@@ -126,7 +163,7 @@ def info_blocks(
     }
     if controls:
         columns.update(gear=ep.gear, steer=ep.steer, throttle=ep.throttle)
-    return InfoBlocks(floats, columns, TEMPLATES[bool(controls)])
+    return InfoBlocks(block, columns, TEMPLATES[bool(controls)])
 
 
 def batch_info(
@@ -146,8 +183,8 @@ def float_block(
     states, outputs, state_reads, output_reads, speed_from, sim_time, progress, lateral_error,
     target_speed, lost, out, *reward,
 ):  # fmt: skip
-    """The float block ``out`` (len(FLOATS), N) of N vehicles: the state's and the
-    outputs' entries (``*_reads``: (row, column) pairs), ``speed`` [m/s] (the
+    """The float block ``out`` (BLOCK_ROWS, N) of N vehicles: the state's and the
+    outputs' numbers (``*_reads``: (row, column) pairs), ``speed`` [m/s] (the
     magnitude of the body velocity's u and v, columns ``speed_from``), ``progress``,
     ``lateral_error``, ``sim_time``, ``target_speed``, ``mean_speed`` (progress over
     time so far: the pace actually kept, 0 at the start), ``cost`` (1.0 where control
