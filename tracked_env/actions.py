@@ -196,10 +196,11 @@ def command(actions: np.ndarray, cfg: EnvConfig) -> Command:
 
 @njit(cache=True)
 def clipped_belts(actions, max_track_speed, out):
-    """``out`` = ``clip(actions, -1, 1) * max_track_speed`` [m/s] (checked, finite actions)."""
+    """``out`` = ``clip(actions, -1, 1) * max_track_speed`` [m/s], NumPy's floats (a NaN
+    stays NaN)."""
     for i in range(actions.shape[0]):
         for j in range(actions.shape[1]):
-            out[i, j] = min(max(actions[i, j], -1.0), 1.0) * max_track_speed
+            out[i, j] = np.minimum(np.maximum(actions[i, j], -1.0), 1.0) * max_track_speed
 
 
 def full_steer_curvature(cfg: EnvConfig) -> np.ndarray:

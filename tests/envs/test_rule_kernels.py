@@ -305,6 +305,7 @@ def test_reward_terms_and_total_equal_their_twins(kw, gated):
     target = rng.uniform(4.0, 12.0, N)
     at_pace = target * cfg.control_dt
     gain = at_pace * rng.choice([-0.5, 0.0, 0.5, 1.0, 1.7], N)  # behind, at, above the pace
+    gain[:3] = np.nan  # NaN stays NaN, as NumPy's minimum and maximum have it
     args = (
         gain, target, rng.normal(0.0, 2.0, N), rng.random(N) < 0.3, rng.random(N) < 0.3,
         rng.normal(0.0, 5.0, N), cfg, rng.random(N) < 0.3 if gated else None,
@@ -357,6 +358,7 @@ def test_command_equals_its_twin(mode, kw):
     if mode == "tracks":
         actions = rng.uniform(-1.5, 1.5, (N, 2))  # clipped beyond +-1
         actions[:10] = [[-1.0, 1.0], [1.0, -1.0], [0.0, -0.0]] * 3 + [[2.0, -3.0]]
+        actions[10] = [np.nan, np.inf]  # unchecked: NumPy's clip keeps the NaN
     else:
         nvec = (7, steer_fractions(cfg).size, cfg.throttle_levels)
         actions = np.array(list(itertools.product(*(range(k) for k in nvec))), dtype=np.int64)

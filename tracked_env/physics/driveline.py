@@ -45,7 +45,7 @@ def differential_speeds_unchecked(mean: np.ndarray, n: np.ndarray, steer: np.nda
     return left.reshape(shape), right.reshape(shape)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")  # x / 0 is inf or NaN, as in NumPy
 def differential_split(mean, n, steer):
     """(left, right) [m/s] of the controlled-differential steer, one vehicle: the law of
     :func:`differential_speeds` (``steer`` > 0 left, < 0 right, else straight)."""
@@ -58,7 +58,7 @@ def differential_split(mean, n, steer):
     return mean, mean
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")  # x / 0 is inf or NaN, as in NumPy
 def variable_split(mean, n, fraction, authority):
     """(left, right) [m/s] of the infinitely variable steer, one vehicle: the law of
     :func:`variable_steer_speeds`, the fixed steer's floats where it is the fixed steer."""
@@ -69,7 +69,7 @@ def variable_split(mean, n, fraction, authority):
     return mean - half, mean + half
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")  # x / 0 is inf or NaN, as in NumPy
 def gear_speeds(gear_index, steer, throttle, top, ratio, authority, fixed, out):
     """Belt speeds ``out`` (N, 2) [m/s] of N vehicles in gears ``gear_index`` (0..6,
     into the gears' top speeds ``top`` [m/s] and steer ratios ``ratio``) at steer
@@ -86,13 +86,13 @@ def gear_speeds(gear_index, steer, throttle, top, ratio, authority, fixed, out):
             out[i, 0], out[i, 1] = variable_split(mean, ratio[g], steer[i], authority)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")  # x / 0 is inf or NaN, as in NumPy
 def _differential_all(mean, n, steer, left, right):
     for i in range(mean.shape[0]):
         left[i], right[i] = differential_split(mean[i], n[i], steer[i])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")  # x / 0 is inf or NaN, as in NumPy
 def _variable_all(mean, n, fraction, authority, left, right):
     for i in range(mean.shape[0]):
         left[i], right[i] = variable_split(mean[i], n[i], fraction[i], authority)

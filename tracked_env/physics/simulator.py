@@ -276,7 +276,7 @@ def all_finite(a):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")  # x / 0 is inf or NaN, as in NumPy
 def clock_times(steps, p, q, out):
     """``out`` [s] = ``steps * p / q``: the times after ``steps`` (N,) control steps of
     ``p / q`` s (:func:`clock_ratio`), as NumPy computes it, without its per-call cost."""

@@ -4,8 +4,9 @@ vehicle's dict.
 Names and shapes as DESIGN.md section 3 lists them, and with the gear controls the
 engaged ``gear`` (1..7), ``steer`` (+1 left, 0, -1 right) and ``throttle`` (fraction of
 the gear's top speed), as the observation has them. :func:`info_blocks` computes the
-entries once: the scalar floats as one block (a kernel fills it), the others as
-columns. :meth:`InfoBlocks.arrays` gives the batch's dict of arrays (the vector env),
+entries once: the float ones, scalars and (k,) arrays, as one block that a kernel
+fills, the others (kinds, flags, the gear controls) as columns of the episode state.
+:meth:`InfoBlocks.arrays` gives the batch's dict of arrays (the vector env),
 :meth:`InfoBlocks.row` one vehicle's dict of Python scalars (the single env), the same
 values either way.
 """
@@ -178,7 +179,7 @@ def batch_info(
     return info_blocks(states, outputs, sim_time, ep, controls).arrays()
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")  # x / 0 is inf or NaN, as in NumPy
 def float_block(
     states, outputs, state_reads, output_reads, speed_from, sim_time, progress, lateral_error,
     target_speed, lost, out, *reward,

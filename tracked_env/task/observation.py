@@ -210,7 +210,7 @@ class ObsPlan(NamedTuple):
         return obs
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")  # x / 0 is inf or NaN, as in NumPy
 def gather(states, outputs, curvature, source, index, scale, episode_rows, out, *episode):
     """``out[b, j]`` (float32) = row j's quantity of vehicle b over ``scale[j]``, for
     the rows read from the states (N, NX), the outputs (N, NOUT) or the curvature

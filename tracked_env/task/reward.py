@@ -127,7 +127,7 @@ PACE, PROGRESS, OVERSPEED, LATERAL, LOSS_OF_CONTROL, FINISH, LATE, CONE_STRIKE =
 )  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")  # x / 0 is inf or NaN, as in NumPy
 def terms_kernel(
     gain, target, lateral_error, first_loss, finished, late_s, first_strike, w_pace,
     w_progress, w_overspeed, w_lateral, w_loss, w_finish, w_late, w_strike, half_width,
@@ -137,8 +137,9 @@ def terms_kernel(
     per term in :data:`REWARD_TERMS` order. ``w_*``: :class:`RewardConfig`'s weights;
     ``half_width`` [m] the road's half width; ``dt`` [s] the control step;
     ``has_centreline``: not open ground (else no lateral term); ``gated``: a course
-    with cones (else no cone-strike term). Written as the NumPy expressions they
-    replace, operation for operation, so the floats are the same."""
+    with cones (else no cone-strike term). Operation for operation the NumPy
+    expressions it replaced (their twin: ``tests/envs/test_rule_kernels.py``), so the
+    floats are the same."""
     for b in range(gain.shape[0]):
         at_pace = target[b] * dt  # [m] the progress the pace asks for in a step
         made = np.minimum(gain[b], at_pace)  # [m] the progress counted, at most the pace
