@@ -99,9 +99,9 @@ def _variable_all(mean, n, fraction, authority, left, right):
 
 
 def _flat_broadcast(*arrays) -> tuple[list[np.ndarray], tuple[int, ...]]:
-    """The arrays broadcast together, each flattened (contiguous), and their shape."""
-    full = np.broadcast_arrays(*(np.asarray(a) for a in arrays))
-    return [np.ascontiguousarray(a).reshape(-1) for a in full], full[0].shape
+    """The arrays broadcast together, each as a flat copy, and their shape."""
+    shape = np.broadcast_shapes(*(np.shape(a) for a in arrays))
+    return [np.broadcast_to(a, shape).flatten() for a in arrays], shape
 
 
 def variable_steer_speeds(mean_speed, steer_ratio, fraction, authority=1.0):
