@@ -33,14 +33,17 @@ from typing import NamedTuple
 
 import numpy as np
 from gymnasium import spaces
+from numba import njit
 
 from .config import EnvConfig
 from .physics import gear_table
 from .physics.driveline import (  # noqa: F401 (differential_speeds: the law, re-exported)
     differential_speeds,
     differential_speeds_unchecked,
+    gear_speeds,
     variable_steer_speeds,
 )
+from .physics.simulator import all_finite
 
 #: Steer index of the gear action -> steer sign (+1 left turn, ISO 8855).
 STEER_SIGN = np.array([1, 0, -1])
@@ -53,16 +56,31 @@ def steer_positions(cfg: EnvConfig) -> int:
 
 def gear_nvec(cfg: EnvConfig) -> np.ndarray:
     """The gear action's index counts: (7 gears, steer positions, throttle levels)."""
-    return np.array([7, steer_positions(cfg), cfg.throttle_levels], dtype=np.int64)
+    return _gear_nvec(steer_positions(cfg), cfg.throttle_levels).copy()
+
+
+@lru_cache(maxsize=16)
+def _gear_nvec(steer_positions: int, throttle_levels: int) -> np.ndarray:
+    out = np.array([7, steer_positions, throttle_levels], dtype=np.int64)
+    out.setflags(write=False)
+    return out
 
 
 def steer_fractions(cfg: EnvConfig) -> np.ndarray:
     """(S,) the steer fraction of each steer index: +1 full left (index 0) to -1 full
-    right; the fixed steer's are its signs (int), +1, 0, -1."""
-    if cfg.steering != "variable":
-        return STEER_SIGN
-    last = cfg.steer_levels - 1
-    return (last - 2.0 * np.arange(cfg.steer_levels)) / last  # exact 0 in the middle
+    right; the fixed steer's are its signs (int), +1, 0, -1. Read-only."""
+    return _steer_fractions(cfg.steering, cfg.steer_levels)
+
+
+@lru_cache(maxsize=16)
+def _steer_fractions(steering: str, steer_levels: int) -> np.ndarray:
+    if steering != "variable":
+        out = STEER_SIGN.copy()
+    else:
+        last = steer_levels - 1
+        out = (last - 2.0 * np.arange(steer_levels)) / last  # exact 0 in the middle
+    out.setflags(write=False)
+    return out
 
 
 def action_space(cfg: EnvConfig) -> spaces.Space:
@@ -88,7 +106,7 @@ def check_actions(actions, cfg: EnvConfig, n: int, single: bool) -> np.ndarray:
     a = a.reshape(n, k)
     if cfg.action_mode == "tracks":
         a = a.astype(np.float64)
-        if not np.all(np.isfinite(a)):
+        if not all_finite(a):
             raise ValueError(f"action must be finite, got {np.asarray(actions).tolist()}")
         return a
     if a.dtype.kind == "f":
@@ -97,16 +115,28 @@ def check_actions(actions, cfg: EnvConfig, n: int, single: bool) -> np.ndarray:
                 f"gear action must be whole indices, got {np.asarray(actions).tolist()}"
             )
     a = a.astype(np.int64)
-    high = gear_nvec(cfg)
-    bad = (a < 0) | (a >= high)
-    if bad.any():
-        row, col = np.argwhere(bad)[0]
+    high = _gear_nvec(steer_positions(cfg), cfg.throttle_levels)
+    first = first_out_of_range(a, high)
+    if first >= 0:
+        row, col = divmod(first, k)
         name = ("gear", "steer", "throttle")[col]
         raise ValueError(
             f"{name} index must be in 0..{high[col] - 1}, "
             f"got {a[row, col]} (action {a[row].tolist()})"
         )
     return a
+
+
+@njit(cache=True)
+def first_out_of_range(a, high):
+    """The flat index of the first entry of ``a`` (N, k) outside ``0 .. high[j] - 1``
+    (its column's count), or -1 if none is."""
+    n, k = a.shape
+    for i in range(n):
+        for j in range(k):
+            if a[i, j] < 0 or a[i, j] >= high[j]:
+                return i * k + j
+    return -1
 
 
 # ---------------------------------------------------------------- command mapping
@@ -146,21 +176,31 @@ def command(actions: np.ndarray, cfg: EnvConfig) -> Command:
     fraction x the gear's maximum speed, split at the gear's steer ratio by the steer
     fraction of the steer index (:func:`steer_fractions`): the fixed steer's
     :func:`differential_speeds`, of which :func:`variable_steer_speeds` is the
-    proportional generalisation (the same floats at fractions +1, 0, -1 and A = 1).
+    proportional generalisation (the same floats at fractions +1, 0, -1 and A = 1);
+    :func:`~tracked_env.physics.driveline.gear_speeds` applies them.
     """
     if cfg.action_mode == "tracks":
-        return Command(np.clip(actions, -1.0, 1.0) * cfg.max_track_speed, None, None, None)
+        belts = np.empty(actions.shape)
+        clipped_belts(actions, cfg.max_track_speed, belts)
+        return Command(belts, None, None, None)
     top, ratio = gear_arrays(cfg.third_gear_ratio)
     gear_idx, steer_idx, level = actions[:, 0], actions[:, 1], actions[:, 2]
     steer = steer_fractions(cfg)[steer_idx]
     throttle = level / (cfg.throttle_levels - 1)
-    mean = throttle * top[gear_idx]
+    belts = np.empty((actions.shape[0], 2))
     # indices checked by check_actions, ratios from Table 1: no re-check
-    if cfg.steering == "fixed" and cfg.steer_authority == 1.0:
-        left, right = differential_speeds_unchecked(mean, ratio[gear_idx], steer)
-    else:
-        left, right = variable_steer_speeds(mean, ratio[gear_idx], steer, cfg.steer_authority)
-    return Command(np.stack([left, right], axis=1), gear_idx + 1, steer, throttle)
+    fixed = cfg.steering == "fixed" and cfg.steer_authority == 1.0
+    gear_speeds(gear_idx, steer, throttle, top, ratio, cfg.steer_authority, fixed, belts)
+    return Command(belts, gear_idx + 1, steer, throttle)
+
+
+@njit(cache=True)
+def clipped_belts(actions, max_track_speed, out):
+    """``out`` = ``clip(actions, -1, 1) * max_track_speed`` [m/s], NumPy's floats (a NaN
+    stays NaN)."""
+    for i in range(actions.shape[0]):
+        for j in range(actions.shape[1]):
+            out[i, j] = np.minimum(np.maximum(actions[i, j], -1.0), 1.0) * max_track_speed
 
 
 def full_steer_curvature(cfg: EnvConfig) -> np.ndarray:
