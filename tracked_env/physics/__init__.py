@@ -10,7 +10,6 @@ compile and cache counts for them.
 """
 
 # isort: off
-from . import numba_cache  # noqa: F401  first: it stamps the cache of every kernel below
 
 # isort: on
 from . import layout
