@@ -25,7 +25,11 @@ TARGET_SINGLE_SPS = 5000.0
 TARGET_VECTOR_N = 64
 TARGET_VECTOR_SPS = 50000.0
 #: [-] a native vector step at most this many times the physics step alone, same N
-TARGET_VECTOR_OVER_PHYSICS = 1.3
+#: (issue 18: resets, maps and the task's Python within a fifth of the physics)
+TARGET_VECTOR_OVER_PHYSICS = 1.2
+#: [-] the single env's steps per second at least this fraction of Pendulum-v1's, both
+#: through gymnasium.make in the same run (issue 18; it was 0.071-0.087 before it)
+TARGET_SINGLE_OVER_PENDULUM = 0.09
 ENV_FULL = {"steps": 2000, "repeats": 5}
 ENV_QUICK = {"steps": 20, "repeats": 1}
 
@@ -155,6 +159,8 @@ def bench_env(
     single = by_name[f"single {ENV_IDS[0]}"]["env_steps_per_s"]
     vec = by_name.get(f"vector N={TARGET_VECTOR_N}")
     over = by_name[f"vector N={big}"]["wall_s_best"] / by_name[f"physics N={big}"]["wall_s_best"]
+    pendulum = by_name.get("reference Pendulum-v1")
+    vs_pendulum = single / pendulum["env_steps_per_s"] if pendulum else None
     return {
         "benchmark": "env",
         "control_dt_s": CONTROL_DT,
@@ -172,6 +178,11 @@ def bench_env(
             "ratio": over,
             "target": TARGET_VECTOR_OVER_PHYSICS,
             "met": over <= TARGET_VECTOR_OVER_PHYSICS,
+        },
+        "single_over_pendulum": {
+            "ratio": vs_pendulum,
+            "target": TARGET_SINGLE_OVER_PENDULUM,
+            "met": None if vs_pendulum is None else vs_pendulum >= TARGET_SINGLE_OVER_PENDULUM,
         },
         "targets": {
             "single_env_steps_per_s": {
@@ -204,6 +215,7 @@ def render_env(r: dict) -> str:
     t1 = r["targets"]["single_env_steps_per_s"]
     t2 = r["targets"][f"vector{TARGET_VECTOR_N}_env_steps_per_s"]
     vp = r["vector_over_physics"]
+    sp = r["single_over_pendulum"]
     lines = [
         f"env steps per second: control_dt {r['control_dt_s']} s, {r['steps_per_repeat']} "
         f"step calls per repeat, best of {r['repeats']}; random actions; resets included",
@@ -212,6 +224,8 @@ def render_env(r: dict) -> str:
         *table(head, rows, left=1),
         "",
         f"target: single env >= {t1['target']:,.0f} steps/s: {t1['value']:,.0f}  {verdict(t1)}",
+        f"target: single env >= {sp['target']:g}x Pendulum-v1's steps/s: "
+        + ("not run" if sp["ratio"] is None else f"{sp['ratio']:.3f}x  {verdict(sp)}"),
         f"target: vector env N = {TARGET_VECTOR_N} >= {t2['target']:,.0f} env steps/s: "
         + ("not run" if t2["value"] is None else f"{t2['value']:,.0f}  {verdict(t2)}"),
         f"target: vector env step <= {vp['target']:g}x the physics step alone, N = {vp['n']}: "

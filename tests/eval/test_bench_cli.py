@@ -95,6 +95,16 @@ def test_env_quick_writes_the_json(tmp_path, capsys):
     assert vp["ratio"] == pytest.approx(vector["wall_s_best"] / physics["wall_s_best"])
     assert vp["met"] == (vp["ratio"] <= vp["target"])
     assert "the physics step alone" in printed
+    # the single env beside Pendulum-v1, from the same run's rows
+    sp = r["single_over_pendulum"]
+    single, pendulum = (
+        next(row for row in r["rows"] if row["name"] == n)
+        for n in ("single CVRT-Corner-v0", "reference Pendulum-v1")
+    )
+    assert sp["target"] == bench_env.TARGET_SINGLE_OVER_PENDULUM
+    assert sp["ratio"] == pytest.approx(single["env_steps_per_s"] / pendulum["env_steps_per_s"])
+    assert sp["met"] == (sp["ratio"] >= sp["target"])
+    assert "Pendulum-v1's steps/s" in printed
 
 
 def test_serial_and_parallel_batches_step_alike():
