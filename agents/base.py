@@ -10,20 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from tracked_env.adapters.pace_relative import env_config
 from tracked_env.config import EnvConfig
 
-from .limits import HumanLimits, check, resolve_preset
-
-
-def env_config(env) -> EnvConfig:
-    """The :class:`EnvConfig` of a single env, a native vector env or an SB3 VecEnv."""
-    for candidate in (env, getattr(env, "unwrapped", None)):
-        cfg = getattr(candidate, "cfg", None)
-        if isinstance(cfg, EnvConfig):
-            return cfg
-    if hasattr(env, "get_attr"):  # SB3 VecEnv
-        return env.get_attr("cfg", [0])[0]
-    raise ValueError(f"cannot find the tracked_env configuration of {env!r}")
+from .human_limits import HumanLimits, check, resolve_preset
 
 
 class ObservationView:
@@ -76,7 +66,7 @@ class Driver:
                 raise ValueError(f"{self.name} driver parameter {k} must be a number, got {v!r}")
         self.obs = ObservationView(self.cfg)
         self.limits = None
-        if "delay" in self.params:  # a driver with human limits (agents.limits)
+        if "delay" in self.params:  # a driver with human limits (agents.human_limits)
             check(self.params, self.name)
             self.limits = HumanLimits(self.params, self.cfg.control_dt)
 
@@ -100,7 +90,7 @@ class Driver:
 
     def predict(self, observation, state=None, episode_start=None, deterministic=True):
         """(actions, state) for one observation (D,) or a batch (N, D). A driver with
-        active human limits (:mod:`agents.limits`) keeps per-env state in ``state``
+        active human limits (:mod:`agents.human_limits`) keeps per-env state in ``state``
         (pass back what it returned) and resets the envs where ``episode_start`` is
         true; without them ``state`` is returned as given."""
         obs = np.asarray(observation, dtype=np.float64)

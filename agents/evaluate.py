@@ -61,7 +61,7 @@ def run_jobs(
 
     One instance serves every slot, given SB3's ``state`` back each step and
     ``episode_start`` true for the slots just reset: a driver with human limits
-    (delay, lag, noise: :mod:`agents.limits`) keeps and resets its per-env state
+    (delay, lag, noise: :mod:`agents.human_limits`) keeps and resets its per-env state
     there, exactly as that loop does from its first ``predict(obs, None, [True])``. A
     random driver keeps state of another kind (its generator): it is built afresh for
     each episode, from the slot's generator just after the reset, exactly as in that

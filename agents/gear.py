@@ -30,7 +30,7 @@ Parameters (``gear:name=value,...``): ``assumed_friction``, ``margin``, ``brake`
 [-]; ``speed_gain`` [-]; ``radius_margin`` [-]: a gear is kept only for corners at
 least this many times its turn radius; human limits (``delay``, ``nm_lag``,
 ``preview_time``, ``noise``, ``noise_floor``, ``noise_seed``) and presets
-(``preset=novice``, ``preset=expert``) as the path driver's, see :mod:`agents.limits`
+(``preset=novice``, ``preset=expert``) as the path driver's, see :mod:`agents.human_limits`
 (the lag acts on the steer and throttle positions, rounded to the nearest; the preview
 also limits the corner the gear is chosen for).
 """
@@ -39,11 +39,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from tracked_env.actions import full_steer_curvature
 from tracked_env.physics import gear_table
+from tracked_env.task.actions import full_steer_curvature
 
 from .base import Driver
-from .limits import HUMAN_DEFAULTS, PRESETS
+from .human_limits import HUMAN_DEFAULTS, PRESETS
 from .planning import PLAN_DEFAULTS, STEER_DEFAULTS, belt_difference, plan, seen_curvature
 
 STEER_LEFT, STEER_NONE, STEER_RIGHT = 0, 1, 2  # the fixed steer's action indices

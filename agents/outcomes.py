@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tracked_env.events import LOC_KINDS
+from tracked_env.task.loss_of_control import LOC_KINDS
 
 from .stats import wilson_interval
 

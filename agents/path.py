@@ -20,7 +20,7 @@ Parameters (``path:name=value,...``):
   transmission lag closes about ``1 + lead`` times faster;
 - human limits (``delay``, ``nm_lag``, ``preview_time``, ``noise``, ``noise_floor``,
   ``noise_seed``) and presets (``preset=novice``, ``preset=expert``): see
-  :mod:`agents.limits`, sources there. The steering noise acts on half the belt
+  :mod:`agents.human_limits`, sources there. The steering noise acts on half the belt
   difference over the top belt speed; the lag on both belt commands.
 """
 
@@ -29,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from .base import Driver
-from .limits import HUMAN_DEFAULTS, PRESETS
+from .human_limits import HUMAN_DEFAULTS, PRESETS
 from .planning import PLAN_DEFAULTS, STEER_DEFAULTS, belt_difference, plan
 
 

@@ -81,13 +81,11 @@ class PPODriver(Driver):
         if norm_path is not None:
             with open(norm_path, "rb") as f:
                 self.normaliser = pickle.load(f)  # a VecNormalize without its venv
-        from tracked_env.wrappers import PaceAction
-
-        from .pace_action import WRAPPERS
+        from tracked_env.adapters.pace_relative import WRAPPERS, PaceRelativeMap
 
         # the pace-relative action map, if the run trained with it
         hp = run_config(zip_path).get("hyperparams") or {}
-        self.pace = PaceAction.of(self.cfg) if hp.get("env_wrapper") in WRAPPERS else None
+        self.pace = PaceRelativeMap.of(self.cfg) if hp.get("env_wrapper") in WRAPPERS else None
         want = self.model.observation_space.shape
         if want != (len(self.obs.names),):
             raise ValueError(

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tracked_env.actions import gear_nvec
+from tracked_env.task.actions import gear_nvec
 
 from .base import Driver
 

@@ -13,9 +13,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from tracked_env import course as C  # noqa: E402
+from tracked_env import ground as C  # noqa: E402
 from tracked_env.config import make_config  # noqa: E402
-from tracked_env.courses import PRESETS, draw_row  # noqa: E402
+from tracked_env.ground.course_specs import PRESETS, draw_row  # noqa: E402
 
 CONE_STEP = 2.5  # [m] cone spacing drawn along a gate's cone lines (cosmetic)
 

@@ -4,8 +4,8 @@
 ``gymnasium.make("tracked_env:CVRT-Corner-v0")`` works without the import.
 """
 
-from . import numba_cache  # noqa: F401  first: it stamps the cache of every kernel
 from .registration import ENV_IDS, MAX_EPISODE_STEPS, register_envs
+from .runtime import numba_stamp as numba_stamp  # noqa: F401  first: it stamps the cache of every kernel
 
 __version__ = "0.1.0"
 

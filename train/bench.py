@@ -28,7 +28,7 @@ def _build(env_id: str, config_path: str | Path | None, seed: int):
     if config_path is None:  # SB3 defaults, SB3's own vec env of one Gymnasium env
         venv = sb3_make_vec_env(env_id, n_envs=1, seed=seed)
         return PPO("MlpPolicy", venv, seed=seed, device="cpu", verbose=0), {}
-    from tracked_env.sb3 import make_vec_env
+    from tracked_env.adapters.sb3 import make_vec_env
 
     hp = config_io.load_hyperparams(config_path, env_id)
     venv = make_vec_env(env_id, hp["n_envs"], seed=seed)

@@ -8,7 +8,7 @@ rollout, and records at the rollout's end, under ``task/``:
 - ``episodes``: episodes ended during the rollout;
 - ``success_rate``: share with ``is_success``;
 - ``loc_rate``, ``loc_<kind>``: share that lost control, in total and by kind (every
-  kind of :data:`tracked_env.events.LOC_KINDS`, so each curve exists from the start);
+  kind of :data:`tracked_env.task.loss_of_control.LOC_KINDS`, so each curve exists from the start);
 - ``timeout_rate``: share that neither finished nor lost control: the time limit
   stopped them (so ``success_rate + loc_rate + timeout_rate = 1``);
 - ``mean_speed`` [m/s]: the info's ``mean_speed`` at done where the task provides it,
@@ -38,7 +38,7 @@ from collections.abc import Callable
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from tracked_env.events import LOC_KINDS
+from tracked_env.task.loss_of_control import LOC_KINDS
 
 REWARD_PREFIX = "reward_"
 #: progress lines a run prints when no interval is given

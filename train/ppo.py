@@ -2,7 +2,7 @@
 
 Hyperparameters come from an RL Baselines3 Zoo file (``train/hyperparams/ppo.yml``,
 keyed by env id; see :mod:`train.config_io`), the env from
-:func:`tracked_env.sb3.make_vec_env` (the native batch: one kernel call per step).
+:func:`tracked_env.adapters.sb3.make_vec_env` (the native batch: one kernel call per step).
 ``DIR`` receives:
 
 - ``config.yml``: env id and kwargs, seed, n_envs, planned timesteps, every PPO setting

@@ -47,19 +47,20 @@ def make_env(s: dict[str, Any], start: int):
     then ``VecNormalize`` (fresh, or the saved statistics on resume)."""
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-    from tracked_env.sb3 import make_vec_env
+    from tracked_env.adapters.sb3 import make_vec_env
 
     # A resumed segment draws new episodes: seeds continue from where the run stands.
     venv = make_vec_env(
         s["env_id"], s["n_envs"], seed=s["seed"] + start, monitor=False, **s["env_kwargs"]
     )
     wrapper = s["hyperparams"].get("env_wrapper")
-    if wrapper is not None:  # the policy's action parametrisation (tracked_env.wrappers)
-        from agents.pace_action import WRAPPERS, VecPaceResidual
+    if wrapper is not None:  # the policy's action parametrisation (adapters.pace_relative)
+        from tracked_env.adapters.pace_relative import WRAPPERS
+        from tracked_env.adapters.sb3 import VecPaceRelativeAction
 
         if wrapper not in WRAPPERS:
             raise ValueError(f"env_wrapper {wrapper!r} is not supported; only {WRAPPERS}")
-        venv = VecPaceResidual(venv)
+        venv = VecPaceRelativeAction(venv)
     venv = VecMonitor(
         venv,
         filename=str(s["out"] / f"train_{start}"),

@@ -98,7 +98,7 @@ def run_seeds(args: argparse.Namespace, argv: list[str]) -> int:
     if args.backend == "serial" and args.address:
         raise UsageError(f"--address {args.address} needs --backend ray")
     if args.backend == "ray":
-        from tracked_env.cluster import RayUnavailable, import_ray
+        from tracked_env.runtime.ray_cluster import RayUnavailable, import_ray
 
         try:
             import_ray()
@@ -185,7 +185,7 @@ def _unpack(data: bytes, out: Path) -> None:
 
 
 def _on_ray(runs: dict, commands: dict, address: str | None) -> dict[int, int]:
-    from tracked_env.cluster import cluster_cpus, connect
+    from tracked_env.runtime.ray_cluster import cluster_cpus, connect
 
     ray = connect(address)
     threads = next(iter(runs.values())).threads  # torch and numba threads of every run

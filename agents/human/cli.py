@@ -95,7 +95,7 @@ def drive(args) -> int:
             )
     run = Run(args.env, kwargs, args.episodes, args.seed, str(out), script)
     run.fast = args.fast or (script is not None and _headless() and not args.realtime)
-    from tracked_env.rendering import FRAME_SIZE
+    from tracked_env.envs.rendering import FRAME_SIZE
 
     from .window import Window
 

@@ -37,8 +37,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tracked_env.actions import gear_nvec
 from tracked_env.config import EnvConfig
+from tracked_env.task.actions import gear_nvec
 
 #: [1/s] the mean belt speed's ramp with a pedal key held (full speed in 2.5 s)
 PEDAL_RATE = 0.4

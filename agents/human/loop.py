@@ -16,7 +16,7 @@ import gymnasium as gym
 import numpy as np
 
 from agents.outcomes import EpisodeOutcome, limit_speed
-from tracked_env.rendering import Renderer
+from tracked_env.envs.rendering import Renderer
 
 from .controls import apply, make_controls
 from .hud import conditions_lines, hud_lines

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from agents.base import env_config
+from tracked_env.adapters.pace_relative import env_config
 
 from .recording import load_episodes
 

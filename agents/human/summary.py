@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from agents.outcomes import EpisodeOutcome, summarise
-from tracked_env.events import LOC_KINDS
+from tracked_env.task.loss_of_control import LOC_KINDS
 
 
 def _pct(rate: float, ci: tuple[float, float]) -> str:

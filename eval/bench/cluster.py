@@ -59,7 +59,7 @@ def _blocks(root: Path) -> dict[str, bytes]:
 def bench_ray(args: argparse.Namespace) -> dict:
     from eval.loc.conditions import conditions_of, named_set
     from eval.loc.distributed import TASK_EPISODES, RayBackend
-    from tracked_env.cluster import cluster_cpus, connect
+    from tracked_env.runtime.ray_cluster import cluster_cpus, connect
 
     base = QUICK if args.quick else FULL
     grid = QUICK_GRID if base["set"] is None else named_set(base["set"])[0]

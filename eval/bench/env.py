@@ -67,7 +67,7 @@ def _vector_env_timer(env_id: str, n: int, sb3: bool = False) -> Callable[[int],
     import tracked_env  # noqa: F401
 
     if sb3:
-        from tracked_env.sb3 import make_vec_env
+        from tracked_env.adapters.sb3 import make_vec_env
 
         venv = make_vec_env(env_id, n, seed=0, monitor=False)
         venv.reset()

@@ -11,7 +11,6 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from tracked_env.actions import differential_speeds
 from tracked_env.physics import (
     FrictionMap,
     VehicleBatch,
@@ -19,6 +18,7 @@ from tracked_env.physics import (
     settled_state,
 )
 from tracked_env.physics.simulator import PARALLEL_MIN_BATCH
+from tracked_env.task.actions import differential_speeds
 
 from ..gears import gear
 from .timing import CONTROL_DT, OtherLoad, busy_warning, table, time_round_robin, verdict

@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import math
 
-from tracked_env.actions import gear_arrays
 from tracked_env.physics import VehicleParams, gear_table
+from tracked_env.task.actions import gear_arrays
 
 from . import manoeuvres as M
 from . import tracker

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from tracked_env.actions import gear_arrays
+from tracked_env.task.actions import gear_arrays
 
 from .measures import SETTLE_WINDOW, final, gravity, held, peak_deg
 from .runs import Batch, Histories, Setup
@@ -207,5 +207,5 @@ def braking_in_turn(
 
 def pivot(setup: Setup) -> dict:
     """A pivot turn needs a neutral (belts driven in opposite senses at rest): the gear
-    controls have none (:mod:`tracked_env.actions`)."""
+    controls have none (:mod:`tracked_env.task.actions`)."""
     return {"offered": False, "reason": "not offered by this steering system (no neutral)"}

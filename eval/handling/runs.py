@@ -13,7 +13,7 @@ import gymnasium as gym
 import numpy as np
 
 import tracked_env  # noqa: F401  (registers the ids)
-from tracked_env.actions import gear_arrays, steer_fractions
+from tracked_env.task.actions import gear_arrays, steer_fractions
 
 #: throttle indices 0..100: a throttle fraction, hence an entry speed, to 1% of the
 #: gear's top speed (the resolution of the severe-turn threshold)

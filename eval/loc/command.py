@@ -12,7 +12,7 @@ from pathlib import Path
 
 import gymnasium as gym
 
-from tracked_env.cluster import RayUnavailable
+from tracked_env.runtime.ray_cluster import RayUnavailable
 
 from .distributed import TASK_EPISODES
 
@@ -74,7 +74,7 @@ def check_run_arguments(args) -> None:
     if args.address and args.backend != "ray":
         raise ValueError(f"--address {args.address} needs --backend ray")
     if args.backend == "ray":
-        from tracked_env.cluster import connect
+        from tracked_env.runtime.ray_cluster import connect
 
         try:  # RayUnavailable: no [ray] extra
             connect(args.address)

@@ -82,7 +82,7 @@ def run_task(driver: str, env_id: str, env_kwargs: dict, jobs: list, slots: int)
 @dataclass
 class RayBackend:
     """Run a sweep's blocks as Ray tasks on the cluster at ``address`` (None: the
-    ``RAY_ADDRESS`` cluster, else a new local one; see :func:`tracked_env.cluster.connect`)."""
+    ``RAY_ADDRESS`` cluster, else a new local one; see :func:`tracked_env.runtime.ray_cluster.connect`)."""
 
     address: str | None = None
     task_episodes: int = TASK_EPISODES
@@ -99,7 +99,7 @@ class RayBackend:
         block_done: Callable[[Block, list[EpisodeOutcome]], None],
         tick: Callable[[int], None],
     ) -> dict:
-        from tracked_env.cluster import cluster_cpus, connect
+        from tracked_env.runtime.ray_cluster import cluster_cpus, connect
 
         ray = connect(self.address, self.num_cpus)
         remote = ray.remote(num_cpus=1, max_retries=MAX_RETRIES)(run_task)

@@ -9,7 +9,7 @@ import gymnasium as gym
 import numpy as np
 
 from agents import load_driver
-from tracked_env import course as C
+from tracked_env import ground as C
 
 from .conditions import Condition, episode_seed
 

@@ -18,7 +18,7 @@ from agents.files import (
     no_nan,
 )
 from agents.outcomes import pace_stats
-from tracked_env.events import LOC_KINDS
+from tracked_env.task.loss_of_control import LOC_KINDS
 
 from .conditions import AXES, Condition
 

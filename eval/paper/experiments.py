@@ -1,5 +1,5 @@
 """The runs behind Figs 6-10: steer steps on open ground, measured, and judged for loss
-of control by the env's own rule (:func:`tracked_env.events.loss_of_control`).
+of control by the env's own rule (:func:`tracked_env.task.loss_of_control.loss_of_control`).
 
 Each ``figN`` returns the figure's JSON entry and the time histories its plot needs.
 """

@@ -119,7 +119,7 @@ def notes(result: dict) -> list[str]:
     ex = result["fig6"]["excluded"]
     if ex:
         out.append(
-            "Fig 6 excluded (loss of control by tracked_env.events.loss_of_control, or not "
+            "Fig 6 excluded (loss of control by tracked_env.task.loss_of_control.loss_of_control, or not "
             "settled): " + "; ".join(f"{e['speed_m_s']:.2f} m/s {e['reason']}" for e in ex)
         )
     for fig in ("fig7_9", "fig10"):
@@ -128,7 +128,7 @@ def notes(result: dict) -> list[str]:
                 out.append(
                     f"{fig} case {key}: the env would end this run as "
                     f"{r['loss_of_control']['kind']} at t = {r['loss_of_control']['t_s']:.2f} s "
-                    "(tracked_env.events.loss_of_control, EventConfig defaults)."
+                    "(tracked_env.task.loss_of_control.loss_of_control, EventConfig defaults)."
                 )
     out += [f"{d['text']} [{d['rule']}]" for d in result["verdicts"].values()]
     return out

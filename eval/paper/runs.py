@@ -8,10 +8,10 @@ from typing import NamedTuple
 import numpy as np
 
 from tracked_env.config import EventConfig
-from tracked_env.events import loss_of_control
 from tracked_env.physics import VehicleParams
 from tracked_env.physics import layout as L
 from tracked_env.physics.manoeuvres import ManoeuvreResult, SteerStep, steer_step
+from tracked_env.task.loss_of_control import loss_of_control
 
 STEER_ON = 1.0  # [s] steer engaged after one second of straight running
 

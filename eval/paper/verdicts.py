@@ -125,7 +125,7 @@ def _fig6_oversteer(r6: dict) -> dict:
     out["fig6_rolls_over_before_oversteer"] = _v(
         ok,
         "no oversteer onset among the settled turns and a faster turn rolls over "
-        "(tracked_env.events.loss_of_control)",
+        "(tracked_env.task.loss_of_control.loss_of_control)",
         "Fig 6: "
         + (
             f"the vehicle rolls over from {roll_v:.2f} m/s before the radius ever falls."

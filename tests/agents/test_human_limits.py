@@ -1,4 +1,4 @@
-"""The human limits of the path and gear drivers (``agents.limits``): neutral values
+"""The human limits of the path and gear drivers (``agents.human_limits``): neutral values
 change nothing, seed for seed; a delay delays the steering onset by itself; the noise
 is reproducible from the seed and independent of the batch; bad values are refused."""
 
@@ -11,7 +11,7 @@ import pytest
 import tracked_env  # noqa: F401  (registers the ids)
 from agents import load_driver
 from agents.evaluate import run_jobs
-from agents.limits import PRESETS
+from agents.human_limits import PRESETS
 
 NEUTRAL = "delay=0,nm_lag=0,preview_time=inf,noise=0,noise_floor=0,noise_seed=7"
 

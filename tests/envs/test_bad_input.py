@@ -10,7 +10,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-from .conftest import ENV_IDS, GEAR_ID, TRACKS_ID, assert_info_equal
+from tests.env_helpers import ENV_IDS, GEAR_ID, TRACKS_ID, assert_info_equal
 
 
 def make_vec(env_id, n=3, **kw):

@@ -13,7 +13,7 @@ import gymnasium as gym
 import pytest
 from gymnasium.utils.env_checker import check_env as gym_check_env
 
-from .conftest import ENV_IDS
+from tests.env_helpers import ENV_IDS
 
 sb3_env_checker = pytest.importorskip("stable_baselines3.common.env_checker")
 

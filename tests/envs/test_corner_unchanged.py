@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from .corner_trajectories import CASES, FILE, case_key, run_case, run_vector
+from tests.envs.corner_trajectories import CASES, FILE, case_key, run_case, run_vector
 
 #: [s] the recording's control_dt (the default); step k's time is k / 10 exactly
 STEPS_PER_SECOND = 10

@@ -10,9 +10,15 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
+from tests.env_helpers import (
+    ENV_IDS,
+    GEAR_ID,
+    TRACKS_ID,
+    assert_rollouts_equal,
+    random_actions,
+    rollout,
+)
 from tracked_env.physics import FrictionMap
-
-from .conftest import ENV_IDS, GEAR_ID, TRACKS_ID, assert_rollouts_equal, random_actions, rollout
 
 #: short episodes so that a rollout crosses several resets without a seed
 SHORT = {"max_episode_steps": 15}

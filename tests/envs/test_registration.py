@@ -13,8 +13,7 @@ import gymnasium as gym
 import pytest
 
 import tracked_env
-
-from .conftest import ALL_ENV_IDS, ENV_IDS
+from tests.env_helpers import ALL_ENV_IDS, ENV_IDS
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from gymnasium.wrappers import HumanRendering
 
-from .conftest import ENV_IDS, GEAR_ID, TRACKS_ID
+from tests.env_helpers import ENV_IDS, GEAR_ID, TRACKS_ID
 
 
 def forward(env_id):
@@ -211,7 +211,7 @@ def _pixel_world(env, size=600, scale=10.0):
 
 def _shades(colour) -> np.ndarray:
     """``colour`` and its grid shades (one line, and two crossing), as drawn in uint8."""
-    from tracked_env.rendering import GRID_SHADE
+    from tracked_env.envs.rendering import GRID_SHADE
 
     once = (np.asarray(colour, np.uint8) * GRID_SHADE).astype(np.uint8)
     return np.array([colour, once, (once * GRID_SHADE).astype(np.uint8)], np.uint8)
@@ -230,8 +230,8 @@ def test_friction_is_drawn_on_the_road_only_with_a_clean_edge(mu):
     straights unbounded, as the departure rule has it) +-3.5 m, from dense points."""
     from scipy.spatial import cKDTree
 
-    from tracked_env import course as C
-    from tracked_env.rendering import GRASS, friction_pixels
+    from tracked_env import ground as C
+    from tracked_env.envs.rendering import GRASS, friction_pixels
 
     env = gym.make(TRACKS_ID, render_mode="rgb_array", friction=mu)
     env.reset(seed=0, options={"corner_radius": 8.0, "initial_speed": 2.0})
@@ -259,7 +259,7 @@ def test_friction_is_drawn_on_the_road_only_with_a_clean_edge(mu):
 def test_open_ground_has_a_grid_fixed_to_the_ground():
     """Lines every 5 m (50 px), which stream past as the vehicle drives: after the
     vehicle moves dx, they sit dx * 10 px further left (mod 50), to a pixel."""
-    from tracked_env.rendering import GRID_M, PX_PER_M, friction_pixels
+    from tracked_env.envs.rendering import GRID_M, PX_PER_M, friction_pixels
 
     env = gym.make(TRACKS_ID, render_mode="rgb_array", course="open", friction=0.5)
     env.reset(seed=0, options={"initial_speed": 6.0})
@@ -286,7 +286,7 @@ def test_open_ground_has_a_grid_fixed_to_the_ground():
 def test_frame_has_a_friction_legend():
     """Bottom left: the scale from the wettest colour (mu 0.1) to the driest (0.9),
     neither of which the ground at mu 0.5 shows."""
-    from tracked_env.rendering import FRICTION_LUT
+    from tracked_env.envs.rendering import FRICTION_LUT
 
     env = gym.make(TRACKS_ID, render_mode="rgb_array", course="open", friction=0.5)
     env.reset(seed=0)
@@ -301,7 +301,7 @@ def test_frame_has_a_friction_legend():
 def test_readout_font_draws_visible_spaces():
     """The text read "R0.76": the default TrueType font draws a space 2 px wide. The
     renderer's font is monospaced: a space as wide as a digit."""
-    from tracked_env.rendering import Renderer
+    from tracked_env.envs.rendering import Renderer
 
     font = Renderer().font
     assert font.getlength(" ") == font.getlength("0") >= 5

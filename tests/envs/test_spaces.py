@@ -12,10 +12,7 @@ import numpy as np
 import pytest
 from gymnasium import spaces
 
-from tracked_env.envs.docs import observation_markdown
-from tracked_env.task import observation_table
-
-from .conftest import (
+from tests.env_helpers import (
     ENV_IDS,
     GEAR_ID,
     GEAR_INFO,
@@ -24,6 +21,8 @@ from .conftest import (
     random_actions,
     throttle_levels,
 )
+from tracked_env.envs.docs import observation_markdown
+from tracked_env.task import observation_table
 
 OBSERVATION_PAGE = Path(__file__).resolve().parents[2] / "docs" / "observation.md"
 LOC_KINDS = {None, "spin_out", "rollover", "road_departure", "numerical"}

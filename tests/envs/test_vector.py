@@ -17,13 +17,12 @@ import pytest
 from gymnasium.vector import AutoresetMode, SyncVectorEnv, VectorEnv
 
 import tracked_env
-
-from .conftest import ENV_IDS, GEAR_ID, TRACKS_ID, assert_info_equal
+from tests.env_helpers import ENV_IDS, GEAR_ID, TRACKS_ID, assert_info_equal
 
 sb3 = pytest.importorskip("stable_baselines3")
 from stable_baselines3.common.vec_env import VecEnv  # noqa: E402
 
-from tracked_env.sb3 import make_vec_env  # noqa: E402
+from tracked_env.adapters.sb3 import make_vec_env  # noqa: E402
 
 RTOL = 1e-12
 STEPS = 120
@@ -487,7 +486,7 @@ def test_subproc_vec_env_over_make():
 
 
 def test_sb3_adapter_refuses_a_next_step_vector_env():
-    from tracked_env.sb3 import CornerSB3VecEnv
+    from tracked_env.adapters.sb3 import DrivingSB3VecEnv
 
     with pytest.raises(ValueError, match="same-step"):
-        CornerSB3VecEnv(make_native(TRACKS_ID, 2, autoreset_mode="NextStep").unwrapped)
+        DrivingSB3VecEnv(make_native(TRACKS_ID, 2, autoreset_mode="NextStep").unwrapped)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from eval.courses import course_rows, main
-from tracked_env import course as C
+from tracked_env import ground as C
 
 
 def test_courses_figure_is_written(tmp_path):

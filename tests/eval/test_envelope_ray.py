@@ -11,7 +11,7 @@ import pytest
 ray = pytest.importorskip("ray")
 
 from eval.envelope.cli import main  # noqa: E402
-from tracked_env import cluster  # noqa: E402
+from tracked_env.runtime import ray_cluster as cluster  # noqa: E402
 
 pytestmark = pytest.mark.ray
 

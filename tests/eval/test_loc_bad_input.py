@@ -6,7 +6,6 @@ from __future__ import annotations
 import pytest
 
 from eval.loc.cli import main
-
 from .conftest import assert_refused
 
 

@@ -15,7 +15,6 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from tracked_env.actions import differential_speeds
 from tracked_env.physics import (
     SolverParams,
     TrackParams,
@@ -26,6 +25,7 @@ from tracked_env.physics import (
 from tracked_env.physics import layout as L
 from tracked_env.physics.manoeuvres import SteerStep, steer_step
 from tracked_env.physics.simulator import derivative
+from tracked_env.task.actions import differential_speeds
 
 from .cases import NUMBERS, PAPER_MUS, PAPER_SPEED, STEER_ON, run_paper_cases, validation_numbers
 from .numpy_twin import rotation

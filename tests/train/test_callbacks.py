@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 from stable_baselines3.common.logger import Logger
 
-from tracked_env.events import LOC_KINDS
+from tracked_env.task.loss_of_control import LOC_KINDS
 from train.callbacks import TaskStats, episode_mean_speed, line_interval
 
 

@@ -3,11 +3,11 @@ systems, course kinds, directions."""
 
 from __future__ import annotations
 
-from ..courses import PRESETS
+from ..ground.course_specs import PRESETS
 
 SCENARIOS = ("uniform", "patch", "split", "step")
 ACTION_MODES = ("tracks", "gear")
-#: the gear controls' steer systems (``tracked_env.actions``)
+#: the gear controls' steer systems (``tracked_env.task.actions``)
 STEERING = ("fixed", "variable")
 #: course kinds: the corner, open ground, the double lane change, the presets, and
 #: ``"custom"`` (a list of pieces)

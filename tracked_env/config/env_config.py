@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..courses import Piece
+from ..ground.course_specs import Piece
 from ..physics import VehicleParams, substeps_per_step
 from .choices import ACTION_MODES, STEER_LEVELS
 from .parsers import Range
@@ -43,7 +43,7 @@ class EnvConfig:
     # gear mode's steer system: "fixed" (the CVR(T)'s TN15X transmission, public data:
     # one steer ratio per gear, [P] Sec. 1 and Table 1) or "variable" (an infinitely
     # variable steer on the same vehicle, as [P] Sec. 1 says Challenger 2 and Warrior
-    # have); tracked_env.actions
+    # have); tracked_env.task.actions
     steering: str = "fixed"
     # [-] the variable steer's positions, full left to full right (odd: one is
     # straight). Chosen: 9, steps of a quarter of full steer, so the gear driver's

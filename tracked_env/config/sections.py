@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..courses import PRESETS, Piece, corner_pieces, lane_change_pieces, parse_pieces
+from ..ground.course_specs import PRESETS, Piece, corner_pieces, lane_change_pieces, parse_pieces
 from ..physics import VehicleParams
 from ..physics.friction import MU_MAX
 from .choices import COURSE_NAMES, DEFAULT_WEIGHTS, SCENARIOS
@@ -20,7 +20,7 @@ class CourseConfig:
 
     ``kind``: ``"corner"`` (approach, one corner, exit: the fields below), ``"open"``
     (unbounded flat ground, no road), ``"lane_change"`` (the double lane change of
-    ``layout``), a preset of :data:`~tracked_env.courses.PRESETS`, or ``"custom"``
+    ``layout``), a preset of :data:`~tracked_env.ground.course_specs.PRESETS`, or ``"custom"``
     (``pieces``). Arcs of presets and pieces draw from ``corner_radius`` and
     ``corner_angle`` unless they give their own.
     """
@@ -89,7 +89,7 @@ class FrictionConfig:
 
 @dataclass(frozen=True)
 class EventConfig:
-    """Loss-of-control thresholds (the rule: :func:`tracked_env.events.loss_of_control`)."""
+    """Loss-of-control thresholds (the rule: :func:`tracked_env.task.loss_of_control.loss_of_control`)."""
 
     spin_out_side_slip: float = math.radians(30.0)  # [rad] |side slip| beyond this ...
     spin_out_min_speed: float = 1.0  # [m/s] ... at more than this speed is a spin-out

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..courses import PRESETS, parse_pieces
+from ..ground.course_specs import PRESETS, parse_pieces
 from ..physics import VehicleParams, gear_table, validate
 from ..physics.friction import MU_MAX
 from .choices import ACTION_MODES, COURSE_NAMES, DEFAULT_WEIGHTS, DIRECTIONS, SCENARIOS
@@ -114,7 +114,7 @@ class FrictionSpec:
 @dataclass(frozen=True)
 class CourseSpec:
     """``course``: ``'corner'``, ``'open'``, a preset name, or a list of pieces (mappings
-    or :class:`~tracked_env.courses.Piece`); -> the course section built on ``base``."""
+    or :class:`~tracked_env.ground.course_specs.Piece`); -> the course section built on ``base``."""
 
     def __call__(self, name: str, value: Any, base: CourseConfig) -> CourseConfig:
         if isinstance(value, str):

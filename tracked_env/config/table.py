@@ -9,7 +9,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
-from ..courses import LAYOUTS
+from ..ground.course_specs import LAYOUTS
 from ..physics.friction import MU_MAX
 from .choices import ACTION_MODES, STEERING
 from .parsers import Choice, Distances, Flag, Integer, Number, OrNone, Span

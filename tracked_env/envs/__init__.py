@@ -1,10 +1,11 @@
 """Gymnasium env classes: single-vehicle envs and native vector envs."""
 
-from .corner_env import CornerEnv, CornerGearEnv, CourseEnv, LaneChangeEnv
+from .single_env import CornerEnv, CornerGearEnv, CourseEnv, DrivingEnv, LaneChangeEnv
 from .vector_env import (
     CornerGearVectorEnv,
     CornerVectorEnv,
     CourseVectorEnv,
+    DrivingVectorEnv,
     LaneChangeVectorEnv,
 )
 
@@ -13,6 +14,8 @@ __all__ = [
     "CornerGearEnv",
     "CornerGearVectorEnv",
     "CornerVectorEnv",
+    "DrivingEnv",
+    "DrivingVectorEnv",
     "CourseEnv",
     "CourseVectorEnv",
     "LaneChangeEnv",

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from ..config import ACTION_MODES, KWARGS, OPTIONS, SETTINGS, RewardConfig, make_config
-from ..events import LOC_KINDS
 from ..task import observation_rows
+from ..task.loss_of_control import LOC_KINDS
 
 
 def observation_markdown(action_mode: str = "tracks", **kwargs) -> str:
@@ -33,7 +33,7 @@ leaving the road, and through a lane change's gates without striking a cone.
   angle and direction drawn per episode) and an exit straight.
 - `CVRT-Course-v0`: any course, `course=` a preset (`"s_bend"`, the default,
   `"chicane"`, `"hairpin"`) or a list of pieces (straights, arcs, clothoids, offsets;
-  `tracked_env.courses`).
+  `tracked_env.ground.course_specs`).
 - `CVRT-LaneChange-v0`: the double lane change of ISO 3888-1 (`layout="iso3888-1"`) or
   ISO 3888-2 (`"iso3888-2"`): lanes between cones whose widths scale with the
   vehicle's overall width; the footprint leaving a lane's cone lines is a cone strike.
@@ -120,7 +120,7 @@ valid name), as do settings the env's action mode does not use: {_MODE_ONLY}.
 all N vehicles in one kernel call; autoreset same-step by default, next-step with
 `autoreset_mode="NextStep"` (`gymnasium.vector.AutoresetMode`), as
 `metadata["autoreset_mode"]` says;
-`tracked_env.sb3.make_vec_env(id, n_envs)` is the SB3 `VecEnv` over the same batch.
+`tracked_env.adapters.sb3.make_vec_env(id, n_envs)` is the SB3 `VecEnv` over the same batch.
 
 ## Version history
 

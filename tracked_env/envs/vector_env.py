@@ -17,7 +17,7 @@ vectorization_mode="vector_entry_point", autoreset_mode=...)``) and shown in
 
 - ``DISABLED``: nothing resets by itself; reset the envs you choose with
   ``reset(options={"reset_mask": mask})`` (Gymnasium's partial reset) or
-  :meth:`CornerVectorEnv.reset_each` with a ``mask``, each with its own seed and
+  :meth:`DrivingVectorEnv.reset_each` with a ``mask``, each with its own seed and
   options (how the loss-of-control evaluation gives every episode its own seed).
   Stepping while an env's episode has ended raises ``ResetNeeded`` naming the envs
   to reset (as Gymnasium's own vector envs refuse it): an ended episode is never
@@ -39,9 +39,9 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from ..actions import action_space, check_actions
 from ..config import EpisodeOptions, make_config, parse_options
-from ..task import CornerTask
+from ..task import DrivingTask
+from ..task.actions import action_space, check_actions
 from .common import (
     COURSE_KWARGS,
     LANE_CHANGE_KWARGS,
@@ -70,8 +70,8 @@ def _autoreset_mode(mode: AutoresetMode | str) -> AutoresetMode:
     raise ValueError(f"autoreset_mode must be an AutoresetMode or one of {valid}, got {mode!r}")
 
 
-class CornerVectorEnv(VectorEnv):
-    """``num_envs`` vehicles of ``CVRT-Corner-v0`` (or the gear variant) in one batch.
+class DrivingVectorEnv(VectorEnv):
+    """``num_envs`` vehicles of any of the env ids in one batch.
 
     Args:
         num_envs: N, the number of vehicles.
@@ -110,7 +110,7 @@ class CornerVectorEnv(VectorEnv):
         self.max_episode_steps = max_episode_steps
         self.render_mode = render_mode
         self.cfg = make_config(self.action_mode, **with_defaults(self, kwargs))
-        self.task = CornerTask(self.cfg, self.num_envs)
+        self.task = DrivingTask(self.cfg, self.num_envs)
         self.single_action_space = action_space(self.cfg)
         self.single_observation_space = observation_space(self.task.obs_dim)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
@@ -264,7 +264,7 @@ class CornerVectorEnv(VectorEnv):
         """A tuple of ``num_envs`` top-down frames (``render_mode="rgb_array"``)."""
         if self.render_mode is None:
             return None
-        from ..rendering import Renderer
+        from .rendering import Renderer
 
         if self._renderer is None:
             self._renderer = Renderer()
@@ -274,19 +274,23 @@ class CornerVectorEnv(VectorEnv):
         )
 
 
-class CornerGearVectorEnv(CornerVectorEnv):
+class CornerVectorEnv(DrivingVectorEnv):
+    """``num_envs`` vehicles of ``CVRT-Corner-v0`` in one batch."""
+
+
+class CornerGearVectorEnv(DrivingVectorEnv):
     """``num_envs`` vehicles of ``CVRT-CornerGear-v0`` in one batch."""
 
     action_mode = "gear"
 
 
-class CourseVectorEnv(CornerVectorEnv):
+class CourseVectorEnv(DrivingVectorEnv):
     """``num_envs`` vehicles of ``CVRT-Course-v0`` in one batch."""
 
     course_defaults = COURSE_KWARGS
 
 
-class LaneChangeVectorEnv(CornerVectorEnv):
+class LaneChangeVectorEnv(DrivingVectorEnv):
     """``num_envs`` vehicles of ``CVRT-LaneChange-v0`` in one batch."""
 
     course_defaults = LANE_CHANGE_KWARGS

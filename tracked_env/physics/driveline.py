@@ -5,7 +5,7 @@ an infinitely variable steer on the same vehicle (:func:`variable_steer_speeds`)
 The transmission lag and the drive and brake limits that act on the belts are in the
 kernel (:mod:`.belt_rates`); this module holds the
 law that turns a gear's mean speed and steer into the two belt commands, used by the
-gear env's action mapping (``tracked_env.actions``) and the validation manoeuvres.
+gear env's action mapping (``tracked_env.task.actions``) and the validation manoeuvres.
 """
 
 from __future__ import annotations

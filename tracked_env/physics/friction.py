@@ -49,7 +49,7 @@ class FrictionMap:
 
     ``FrictionMap(grid, x0, y0, cell)`` takes the dense grid (ny, nx) and tiles it;
     :meth:`from_tiles` takes the tiles themselves (the course scenarios' builder,
-    ``tracked_env.friction_fields``, makes them without a dense grid). Immutable: the
+    ``tracked_env.ground.friction_fields``, makes them without a dense grid). Immutable: the
     arrays are read-only. :attr:`grid` rebuilds the dense grid on demand (ny x nx x 8
     bytes: costly for fine maps); :meth:`mu_at` samples without it.
     """

@@ -5,7 +5,7 @@ row and column of tiles reach past the map, and their cells there repeat the nea
 map cell, which the sampling's clamp never reads). A builder
 
 1. classifies each tile: ``mixed[t]``, or else the one value ``value[t]`` all its cells
-   hold (:func:`classify_grid` for a dense grid; ``tracked_env.friction_fields`` for a
+   hold (:func:`classify_grid` for a dense grid; ``tracked_env.ground.friction_fields`` for a
    course-frame field);
 2. numbers the tiles (:func:`number_tiles`): a map's uniform tiles of one value share
    one constant tile, numbered first in order of first appearance (row by row), then

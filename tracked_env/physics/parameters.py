@@ -84,7 +84,7 @@ class TrackParams(NamedTuple):
     # tau [s]: first-order lag from commanded belt speed to sprocket output, [P] Sec. 2.
     # It also stands for a variable steer's servo: none is added (assumed: a steer
     # unit's servo, about a tenth of a second, is much faster than this 1 s lag,
-    # which already filters every belt command; tracked_env.actions).
+    # which already filters every belt command; tracked_env.task.actions).
     transmission_lag: float = 1.0
     # R_s [m]: sprocket pitch radius. Assumed (not in the paper); only converts the
     # modelled belt speed R_s*w_s into a sprocket angular speed for reporting.

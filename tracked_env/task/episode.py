@@ -2,7 +2,7 @@
 vehicles that reset, and their settled start states.
 
 Each env has its own random generator and makes the same draws in the same order
-(the course's, :func:`tracked_env.courses.draw_row`, then friction, pace and speed)
+(the course's, :func:`tracked_env.ground.course_specs.draw_row`, then friction, pace and speed)
 whatever is overridden (radius, angle, direction, friction, pace, speed), so options never
 shift the random stream of later episodes. The draws are per env (one generator
 each); everything built from them is vectorised over the resetting vehicles.
@@ -15,13 +15,13 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .. import course as C
-from ..actions import gear_arrays
+from .. import ground as C
 from ..config import EnvConfig, EpisodeOptions, FrictionConfig
-from ..courses import draw_row
+from ..ground.course_specs import draw_row
+from ..ground.friction_scenarios import draw_friction
 from ..physics import FrictionMap, VehicleParams, settled_state
 from ..physics import layout as L
-from ..terrain import draw_friction
+from .actions import gear_arrays
 
 
 class EpisodeStart(NamedTuple):
@@ -48,7 +48,7 @@ def sample_episode(
     """Draw k episodes, episode j from ``rngs[j]`` with overrides ``options[j]``.
 
     ``specs``: the course's pieces by layout (None: the configured one), filled as
-    needed; a caller that keeps it between calls (:class:`~.core.CornerTask`) saves
+    needed; a caller that keeps it between calls (:class:`~.core.DrivingTask`) saves
     building and checking the pieces at every reset."""
     cc = cfg.course
     rows, targets, speeds, draws, fcfgs, fmaps = [], [], [], [], [], []

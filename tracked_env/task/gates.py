@@ -1,18 +1,18 @@
 """Where a course's edges are crossed: road departure of the centre of mass on the
 road's pieces, and cone strikes of the footprint in gated sections (the lane change).
-Vectorised over the batch; the geometry is :mod:`tracked_env.course`'s."""
+Vectorised over the batch; the geometry is :mod:`tracked_env.ground`'s."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .. import course as C
+from .. import ground as C
 from ..physics import VehicleParams
 from ..physics import layout as L
-from .tracking import Tracking
+from .course_position import CoursePosition
 
 
-def road_departures(courses: np.ndarray, where: Tracking) -> np.ndarray:
+def road_departures(courses: np.ndarray, where: CoursePosition) -> np.ndarray:
     """(N,) bool: the centre of mass beyond the edge of an ungated piece (a gated
     section's cone lines are the footprint's, :func:`cone_strikes`)."""
     out = np.empty(courses.shape[0], dtype=np.bool_)

@@ -16,9 +16,9 @@ from typing import NamedTuple
 import numpy as np
 from numba import literal_unroll, njit
 
-from ..actions import belt_scale
 from ..config import EnvConfig
 from ..physics import layout as L
+from .actions import belt_scale
 from .state import EpisodeState
 
 #: getter(states (N, NX), outputs (N, NOUT), episode state) -> (N,) quantity in SI units

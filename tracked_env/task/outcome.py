@@ -1,6 +1,6 @@
 """How a step ends an episode: success, the one-off loss-of-control penalty, termination.
 
-What counts as a loss of control is :func:`tracked_env.events.loss_of_control`; this
+What counts as a loss of control is :func:`tracked_env.task.loss_of_control.loss_of_control`; this
 module decides what follows from it. Vectorised over the batch.
 """
 
@@ -11,7 +11,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from .. import course as C
+from .. import ground as C
 from ..config import EnvConfig
 
 
@@ -50,7 +50,7 @@ def judge_step(
 
     Args:
         loss_of_control: (N,) object, the step's kind (or None), from
-            :func:`~tracked_env.events.loss_of_control`.
+            :func:`~tracked_env.task.loss_of_control.loss_of_control`.
         had_loss: (N,) bool, control lost earlier in the episode.
         progress: (N,) [m] along the centreline after the step.
         courses: (N, NCOURSE) the course rows (their length is the finish).

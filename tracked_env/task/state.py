@@ -13,7 +13,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .. import course as C
+from .. import ground as C
 from .reward import RewardTerms
 
 

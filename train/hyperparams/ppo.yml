@@ -8,9 +8,9 @@
 # rollouts of one env, minibatches of 64, 10 epochs) spend most of the wall time in
 # the update.
 CVRT-Corner-v0:
-  # the policy's belt speeds are relative to the demanded pace (tracked_env.wrappers):
+  # the policy's belt speeds are relative to the demanded pace (tracked_env.adapters.pace_relative):
   # an untrained policy drives straight at the pace instead of braking to a stop
-  env_wrapper: tracked_env.wrappers.PaceRelativeAction
+  env_wrapper: tracked_env.adapters.pace_relative.PaceRelativeAction
   n_envs: 64
   n_timesteps: !!float 2e6
   policy: MlpPolicy
@@ -46,7 +46,7 @@ CVRT-CornerGear-v0:
 
 # The other courses, with the corner's settings (the same observation and actions).
 CVRT-Course-v0:
-  env_wrapper: tracked_env.wrappers.PaceRelativeAction
+  env_wrapper: tracked_env.adapters.pace_relative.PaceRelativeAction
   n_envs: 64
   n_timesteps: !!float 2e6
   policy: MlpPolicy
@@ -64,7 +64,7 @@ CVRT-Course-v0:
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh, log_std_init=-2.0)"
 
 CVRT-LaneChange-v0:
-  env_wrapper: tracked_env.wrappers.PaceRelativeAction
+  env_wrapper: tracked_env.adapters.pace_relative.PaceRelativeAction
   n_envs: 64
   n_timesteps: !!float 2e6
   policy: MlpPolicy

@@ -200,7 +200,7 @@ def test_hud_renders(tmp_path):
 
 def test_friction_is_hidden_unless_observed():
     from agents.human.hud import conditions_lines
-    from tracked_env.rendering import Renderer
+    from tracked_env.envs.rendering import Renderer
 
     env = gym.make("CVRT-Corner-v0", friction="split")
     env.reset(seed=0)

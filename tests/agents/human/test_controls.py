@@ -15,8 +15,8 @@ from agents.human.controls import (
     apply,
     make_controls,
 )
-from tracked_env.actions import action_space
 from tracked_env.config import make_config
+from tracked_env.task.actions import action_space
 
 
 def key(controls, name, down=True):
