@@ -82,7 +82,8 @@ def run_task(driver: str, env_id: str, env_kwargs: dict, jobs: list, slots: int)
 @dataclass
 class RayBackend:
     """Run a sweep's blocks as Ray tasks on the cluster at ``address`` (None: the
-    ``RAY_ADDRESS`` cluster, else a new local one; see :func:`tracked_env.runtime.ray_cluster.connect`)."""
+    ``RAY_ADDRESS`` cluster, else a new local one; see
+    :func:`tracked_env.runtime.ray_cluster.connect`)."""
 
     address: str | None = None
     task_episodes: int = TASK_EPISODES

@@ -5,7 +5,8 @@
 writes ``fig6.png`` ... ``fig10.png`` and ``paper.json`` into DIR and prints each
 figure's key number beside the paper's, with a verdict computed from this run's
 numbers. Every simulation goes through :class:`tracked_env.physics.VehicleBatch`;
-loss of control is judged by the env's rule (:func:`tracked_env.task.loss_of_control.loss_of_control`).
+loss of control is judged by the env's rule
+(:func:`tracked_env.task.loss_of_control.loss_of_control`).
 
 - :mod:`.reference`: the paper's values in one table (value, unit, its words, figure);
 - :mod:`.analysis`: the measurements (circle fit, oversteer onset, high-pass, log

@@ -119,7 +119,7 @@ def notes(result: dict) -> list[str]:
     ex = result["fig6"]["excluded"]
     if ex:
         out.append(
-            "Fig 6 excluded (loss of control by tracked_env.task.loss_of_control.loss_of_control, or not "
+            "Fig 6 excluded (loss of control by the env's rule, or not "
             "settled): " + "; ".join(f"{e['speed_m_s']:.2f} m/s {e['reason']}" for e in ex)
         )
     for fig in ("fig7_9", "fig10"):

@@ -17,6 +17,7 @@ from eval.envelope.cli import main
 from eval.envelope.results import COLUMNS
 from eval.loc.conditions import Condition, episode_seed
 from eval.loc.sweep import Block
+
 from .conftest import assert_refused, interrupting_run_jobs
 
 #: 10 episodes a pace, a threshold of 0.3 (10 episodes can show a rate below 0.3: 0 of

@@ -6,6 +6,7 @@ from __future__ import annotations
 import pytest
 
 from eval.loc.cli import main
+
 from .conftest import assert_refused
 
 

@@ -14,8 +14,9 @@ import eval.loc.sweep as sweep_module
 from agents import wilson_interval
 from eval.loc.cli import main
 from eval.loc.results import COLUMNS, atomic_write
-from .conftest import counting_run_jobs, interrupting_run_jobs
 from tracked_env.task.loss_of_control import LOC_KINDS
+
+from .conftest import counting_run_jobs, interrupting_run_jobs
 
 #: 4 conditions, a tight corner at a brisk pace, so both outcomes occur
 GRID = ["--grid", "friction=0.2,0.8", "radius=15", "speed=8", "patch=none,corner"]

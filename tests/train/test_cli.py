@@ -12,11 +12,12 @@ import pytest
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecNormalize
 
-from .conftest import N_ENVS, ROLLOUT
 from tracked_env.adapters.sb3 import make_vec_env
 from train.config_io import load_hyperparams, ppo_kwargs, read_yaml
 from train.ppo import main
 from train.settings import UsageError, versions
+
+from .conftest import N_ENVS, ROLLOUT
 
 ENV = "CVRT-Corner-v0"
 

@@ -17,10 +17,11 @@ import time
 import pytest
 from stable_baselines3 import PPO
 
-from .conftest import N_ENVS, ROLLOUT
 from train.config_io import read_yaml
 from train.ppo import INTERRUPTED, main
 from train.settings import DEFAULT_EVAL_SEED, UsageError
+
+from .conftest import N_ENVS, ROLLOUT
 
 
 class Updates(list):

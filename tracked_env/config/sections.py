@@ -89,7 +89,8 @@ class FrictionConfig:
 
 @dataclass(frozen=True)
 class EventConfig:
-    """Loss-of-control thresholds (the rule: :func:`tracked_env.task.loss_of_control.loss_of_control`)."""
+    """Loss-of-control thresholds (the rule:
+    :func:`tracked_env.task.loss_of_control.loss_of_control`)."""
 
     spin_out_side_slip: float = math.radians(30.0)  # [rad] |side slip| beyond this ...
     spin_out_min_speed: float = 1.0  # [m/s] ... at more than this speed is a spin-out
