@@ -28,7 +28,7 @@ def load_driver(spec: str | DriverSpec, env):
 
         return PPODriver(env, s.path)
     if s.kind == "replay":
-        from .human.replay import ReplayDriver
+        from .replay import ReplayDriver
 
         return ReplayDriver(env, s.path)
     return DRIVERS[s.kind](env, **s.params)

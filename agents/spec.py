@@ -1,6 +1,6 @@
 """The driver spec grammar every CLI shares: ``NAME[:key=value,...]``, ``ppo:PATH`` or
 ``ppo:MODEL`` (a shipped model: ``ppo:corner``, ``ppo:gear``; see :mod:`agents.ppo`), or
-``replay:DIR`` (a person's recorded episodes; see :mod:`agents.human.replay`).
+``replay:DIR`` (a person's recorded episodes; see :mod:`agents.replay`).
 
 Examples: ``path``, ``path:assumed_friction=0.3,margin=0.8``, ``gear``, ``random``,
 ``ppo:corner``, ``ppo:runs/quickstart``. Values are parsed as numbers or booleans where they

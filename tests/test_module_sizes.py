@@ -10,8 +10,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("tracked_env", "agents", "train", "eval")
-#: [lines] issue 18's bound ("about 400"), with a tenth's tolerance for a docstring.
-MAX_LINES = 440
+#: [lines] the house bound (docs/layout.md)
+MAX_LINES = 400
 
 
 def modules() -> list[Path]:

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from tracked_env.config import parse_kwarg_items
 
-from . import recording
+from .. import recording
 from .summary import table
 
 DEFAULT_CONTROL_DT = 0.05

@@ -65,12 +65,11 @@ def run_task(driver: str, env_id: str, env_kwargs: dict, jobs: list, slots: int)
     kernels instead of loading them from numba's cache (0 when the cache is shared)."""
     import numba
 
-    from tracked_env.physics import compile_stats
+    from tracked_env.physics import batch_compiles
 
     t0 = time.perf_counter()
     outcomes = run_jobs(driver, env_id, jobs, env_kwargs, slots)
-    stats = compile_stats()
-    compiled = sum(stats[k]["compiled"] for k in ("advance_batch_parallel", "advance_batch_serial"))
+    compiled = batch_compiles()
     return outcomes, {
         "pid": os.getpid(),
         "numba_threads": numba.get_num_threads(),

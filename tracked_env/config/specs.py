@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -17,9 +17,9 @@ from .choices import ACTION_MODES, COURSE_NAMES, DEFAULT_WEIGHTS, DIRECTIONS, SC
 from .parsers import Choice, Span
 from .tree import rebuild
 
-if TYPE_CHECKING:  # annotations only: the sections check themselves with the table these
-    # parsers are rows of, so importing them here to run would be a cycle
-    from .sections import CourseConfig, FrictionConfig
+#: a config section (``FrictionConfig``, ``CourseConfig``): a spec rebuilds one of the
+#: type it is given, so it needs no import of the sections (which the table checks)
+Section = TypeVar("Section")
 
 
 @dataclass(frozen=True)
@@ -88,7 +88,7 @@ class FrictionSpec:
     name, a sequence of names, or a :class:`FrictionConfig`; -> a FrictionConfig built
     on ``base`` (the scenario weights of the chosen names are kept)."""
 
-    def __call__(self, name: str, value: Any, base: FrictionConfig) -> FrictionConfig:
+    def __call__(self, name: str, value: Any, base: Section) -> Section:
         if isinstance(value, type(base)):  # a FrictionConfig given whole
             return value  # checked by its own __post_init__
         if isinstance(value, str):
@@ -116,7 +116,7 @@ class CourseSpec:
     """``course``: ``'corner'``, ``'open'``, a preset name, or a list of pieces (mappings
     or :class:`~tracked_env.ground.course_specs.Piece`); -> the course section built on ``base``."""
 
-    def __call__(self, name: str, value: Any, base: CourseConfig) -> CourseConfig:
+    def __call__(self, name: str, value: Any, base: Section) -> Section:
         if isinstance(value, str):
             if value not in COURSE_NAMES:
                 raise ValueError(f"unknown {name} {value!r}; choose from {list(COURSE_NAMES)}")

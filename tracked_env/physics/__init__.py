@@ -14,7 +14,7 @@ compile and cache counts for them.
 # isort: on
 from . import layout
 from .friction import FrictionMap, stack_maps
-from .jit_stats import compile_stats
+from .jit_stats import batch_compiles, compile_stats
 from .parameters import (
     GEARS_TABLE_1,
     BumpStopParams,
@@ -47,6 +47,7 @@ __all__ = [
     "TrackParams",
     "VehicleBatch",
     "VehicleParams",
+    "batch_compiles",
     "compile_stats",
     "gear_table",
     "layout",

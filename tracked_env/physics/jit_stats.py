@@ -46,3 +46,10 @@ def compile_stats() -> dict[str, dict[str, int | str]]:
             "cache_hits": int(sum(kernel.stats.cache_hits.values())),
         }
     return stats
+
+
+def batch_compiles() -> int:
+    """How many signatures of the batch drivers (the kernels a step calls) this process
+    compiled instead of loading them from numba's cache: 0 on a warm, shared cache."""
+    stats = compile_stats()
+    return sum(stats[k]["compiled"] for k in ("advance_batch_parallel", "advance_batch_serial"))

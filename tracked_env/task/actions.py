@@ -29,13 +29,12 @@ and the one mapping from an action to belt commands.
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from gymnasium import spaces
 from numba import njit
 
-from ..config import EnvConfig
 from ..physics import gear_table
 from ..physics.driveline import (  # noqa: F401 (differential_speeds: the law, re-exported)
     differential_speeds,
@@ -44,6 +43,9 @@ from ..physics.driveline import (  # noqa: F401 (differential_speeds: the law, r
     variable_steer_speeds,
 )
 from ..physics.simulator import all_finite
+
+if TYPE_CHECKING:  # annotations only: kernels never see the config
+    from ..config import EnvConfig
 
 #: Steer index of the gear action -> steer sign (+1 left turn, ISO 8855).
 STEER_SIGN = np.array([1, 0, -1])

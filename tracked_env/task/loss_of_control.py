@@ -19,11 +19,15 @@ missed. Vectorised over a batch: every argument has a leading axis N.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numba import njit
 
-from ..config import EventConfig
 from ..physics import layout as L
+
+if TYPE_CHECKING:  # annotations only: kernels never see the config
+    from ..config import EventConfig
 
 #: Loss-of-control kinds, by priority when several happen in one step.
 LOC_KINDS = ("numerical", "rollover", "spin_out", "road_departure")

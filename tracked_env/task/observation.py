@@ -11,15 +11,17 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from functools import partial
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numba import literal_unroll, njit
 
-from ..config import EnvConfig
 from ..physics import layout as L
 from .actions import belt_scale
 from .state import EpisodeState
+
+if TYPE_CHECKING:  # annotations only: kernels never see the config
+    from ..config import EnvConfig
 
 #: getter(states (N, NX), outputs (N, NOUT), episode state) -> (N,) quantity in SI units
 Getter = Callable[[np.ndarray, np.ndarray, EpisodeState], np.ndarray]

@@ -6,13 +6,15 @@ module decides what follows from it. Vectorised over the batch.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numba import njit
 
 from .. import ground as C
-from ..config import EnvConfig
+
+if TYPE_CHECKING:  # annotations only: kernels never see the config
+    from ..config import EnvConfig
 
 
 class Outcome(NamedTuple):

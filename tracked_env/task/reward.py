@@ -33,12 +33,10 @@ stopping.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 from numba import njit
-
-from ..config import EnvConfig
 
 #: The ``info`` names of the terms, in the order they are summed.
 REWARD_TERMS = (
@@ -51,6 +49,9 @@ REWARD_TERMS = (
     "reward_late",
     "reward_cone_strike",
 )
+
+if TYPE_CHECKING:  # annotations only: kernels never see the config
+    from ..config import EnvConfig
 
 
 class RewardTerms(NamedTuple):

@@ -17,8 +17,8 @@ import numpy as np
 import pytest
 
 import tracked_env  # noqa: F401
-from agents import load_driver
-from agents.human import cli, recording
+from agents import load_driver, recording
+from agents.human import cli
 from agents.human.script import load_script
 
 DEMO = Path(__file__).parents[3] / "agents" / "human" / "examples" / "corner_demo.jsonl"
@@ -215,7 +215,7 @@ def test_friction_is_hidden_unless_observed():
 
 def test_import_tracked_env_does_not_import_pygame():
     code = (
-        "import sys, tracked_env, agents, agents.human.cli, agents.human.replay;"
+        "import sys, tracked_env, agents, agents.human.cli, agents.replay;"
         "assert 'pygame' not in sys.modules, 'pygame imported'"
     )
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
