@@ -1,39 +1,17 @@
 """The gear driver (``CVRT-CornerGear-v0``): what a CVR(T) driver does with a gear lever,
-a fixed-ratio steer and a throttle.
+a fixed-ratio steer and a throttle; stateless (the engaged steer is observed).
 
 - **Gear**: the lowest gear whose top speed reaches the demanded pace, shifted down
-  when the corner ahead is tighter than the gear's turning circle ([P] Table 1's
-  measured turn radius) would allow.
-- **Throttle**: the planned speed (the path driver's plan, from the curvature preview
-  and an assumed friction) as a fraction of the gear's top speed, lifted for the
-  corner, with a lead on the speed error for the transmission lag.
-- **Steer**: the fixed steer of the gear (left, none, right) engaged and released with
-  hysteresis on the curvature still missing: the pure-pursuit demand less the
-  curvature the hull is now turning on (r/u). Engaged when that exceeds ``engage``
-  times the gear's turning curvature, held until it falls below ``-release`` times
-  it (the turn has overtaken the demand).
-  The engaged steer is read from the observation, so the driver keeps no state.
-  On a variable steer (``steering="variable"``) it steers proportionally instead,
-  with the path driver's law: the belt difference that law commands (yaw rate ``u``
-  times the pure-pursuit curvature, counter-steer past ``slip_limit``, ``yaw_gain``
-  feedback on the yaw rate, a ``lead`` on the transmission lag) as a fraction of the
-  unit's full difference at the gear and throttle (``steer_authority`` x the fixed
-  steer's ``2 (n - 1) / (n + 1)`` x the mean belt speed), clipped to [-1, 1] and
-  quantised to the nearest of the ``steer_levels`` positions. (The curvature demand
-  over the full-steer curvature alone, with no yaw feedback and no lead, left the
-  hull swinging through the 1 s lag: 32% success against 62% with this law, over the
-  gear env's default draws, 300 episodes.)
+  when the corner ahead is tighter than the gear's turning circle ([P] Table 1).
+- **Throttle**: the path driver's planned speed as a fraction of the gear's top speed,
+  with a lead on the speed error for the transmission lag.
+- **Steer**: the fixed steer engaged when the curvature still missing (pure-pursuit
+  demand less r/u) exceeds ``engage`` times the gear's turning curvature, held until it
+  falls below ``-release`` times it; on a variable steer, the path driver's law as a
+  fraction of the unit's full difference, to the nearest level.
 
-Parameters (``gear:name=value,...``): ``assumed_friction``, ``margin``, ``brake``,
-``lag``, ``lookahead``, ``min_lookahead`` as the path driver's (and, on a variable steer,
-``yaw_gain``, ``lead``, ``slip_limit``, ``slip_gain``); ``engage``, ``release``
-[-]; ``speed_gain`` [-]; ``radius_margin`` [-]: a gear is kept only for corners at
-least this many times its turn radius; human limits (``delay``, ``nm_lag``,
-``preview_time``, ``noise``, ``noise_floor``, ``noise_seed``) and presets
-(``preset=novice``, ``preset=expert``) as the path driver's, see :mod:`agents.human_limits`
-(the lag acts on the steer and throttle positions, rounded to the nearest; the preview
-also limits the corner the gear is chosen for).
-"""
+Parameters (``gear:name=value,...``), defaults and the experiment behind the variable
+steer's law: docs/drivers.md, "Parameters of path and gear"; docs/actions.md."""
 
 from __future__ import annotations
 

@@ -1,45 +1,17 @@
 """Human limits of the classical drivers (``path``, ``gear``): a reaction delay, a
 neuromuscular lag, a preview time and seeded, signal-dependent steering noise.
 
-Parameters (``path:name=value,...``, ``gear:name=value,...``); their neutral defaults
-leave the drivers exactly as they are without them:
-
-- ``delay`` [s] (default 0): reaction and processing delay. The driver acts on the
-  observation of ``round(delay / control_dt)`` steps ago (a FIFO of observations per
-  env; at an episode's start the FIFO holds its first observation). The literature
-  reports 0.1-0.3 s for steering corrections (McRuer and Jex, 1967, IEEE Trans. Human
-  Factors in Electronics 8(3); Macadam, 2003, Human Factors 45(4)); one lane-keeping
-  model uses 0.12 s.
-- ``nm_lag`` [s] (default 0): neuromuscular lag, a first-order filter of this time
-  constant on the driver's commands (both belts; the gear driver's steer and throttle,
-  not its gear lever), ``y += (1 - exp(-dt / nm_lag)) (u - y)``, started at the
-  episode's first command. About 0.1 s (the arm's response in McRuer's crossover
-  model; Macadam, 2003).
-- ``preview_time`` [s] (default ``inf``, unlimited): how far ahead the driver looks.
-  Curvature rows of the observation beyond ``preview_time * u`` metres are read as
-  straight road, except the nearest (the near point), and the pure-pursuit lookahead
-  time is at most ``preview_time``. Drivers preview 0.5-2 s (Macadam, 2003); the
-  two-point model of Salvucci and Gray (2004, Perception 33(10)) uses a near point
-  about 8 m ahead and a far point about 0.9 s ahead.
-- ``noise`` [-], ``noise_floor`` [-] (default 0, 0): signal-dependent steering noise
-  (Harris and Wolpert, 1998, Nature 394: motor noise grows with the command). Each
-  step the steer command ``s`` (the path driver's half belt difference over the top
-  belt speed; the gear driver's steer fraction, or on a fixed steer the curvature
-  still missing over the gear's turning curvature) gets Gaussian noise of standard
-  deviation ``noise |s| + noise_floor``.
-- ``noise_seed`` [-] (default 0): the noise of an episode comes from a generator seeded
-  by ``noise_seed`` and a hash of the episode's first observation, so it depends on the
-  episode alone (its seed and options), never on the batch, the slot or the order.
-  Two episodes that start from the very same observation share their noise.
-
-The state each env needs (FIFO, filter, generator) is carried in SB3's ``state``
-and reset where ``episode_start`` is true (all envs when ``state`` is None).
-
-Presets (``path:preset=novice``; explicit parameters override a preset's): studies
-report that novices steer later, preview less and vary more than experts (Land and
-Horwood, 1995, Nature 377; Mourant and Rockwell, 1972, Human Factors 14(4)); the
-numbers are **assumptions** that encode that, within the ranges above, not fits.
-"""
+Parameters (``path:name=value,...``, ``gear:name=value,...``), neutral by default, so
+without them the drivers are exactly as they are: ``delay`` [s] (act on the observation
+of ``round(delay / control_dt)`` steps ago), ``nm_lag`` [s] (the first-order filter
+``y += (1 - exp(-dt / nm_lag)) (u - y)`` on the commands), ``preview_time`` [s]
+(curvature beyond ``preview_time * u`` metres read as straight), ``noise``,
+``noise_floor`` [-] (Gaussian steer noise of s.d. ``noise |s| + noise_floor``) and
+``noise_seed``; presets ``preset=novice`` / ``preset=expert`` (explicit parameters
+override them). The state each env needs (FIFO, filter, generator) is carried in
+SB3's ``state`` and reset where ``episode_start`` is true (all envs when ``state`` is
+None). Each parameter's exact meaning, its source in the literature and the presets'
+values: docs/drivers.md, "Human-like drivers"."""
 
 from __future__ import annotations
 

@@ -1,28 +1,14 @@
 """The path driver (``CVRT-Corner-v0``): a speed plan from the curvature preview and an
 *assumed* friction, pure-pursuit steering mapped to a belt-speed difference, and lead
-compensation for the 1 s transmission lag.
+compensation for the 1 s transmission lag (the plan and the steering law:
+:mod:`agents.planning`).
 
-Parameters (``path:name=value,...``):
-
-- ``assumed_friction`` [-]: the friction the driver believes it has (0.5: a middling
-  road; lower is cautious, higher over-confident);
-- ``margin`` [-]: the share of that friction it uses in a corner;
-- ``brake`` [-]: the share of it it plans to brake with before a corner;
-- ``lag`` [s]: the delay it allows before a speed change takes effect (the
-  transmission's 1 s time constant);
-- ``lookahead`` [s]: pure-pursuit lookahead time (at least ``min_lookahead`` metres);
-- ``yaw_gain`` [-]: belt-difference feedback on the yaw-rate error, per unit of the
-  kinematic difference ``B r``;
-- ``speed_gain`` [-]: the belts' mean is the planned speed plus this times its error;
-- ``slip_limit`` [rad], ``slip_gain`` [1/s]: beyond this side slip the driver
-  counter-steers, asking for ``slip_gain`` rad/s of yaw rate per radian of excess;
-- ``lead`` [-]: each belt is commanded ``target + lead (target - belt)``, so the
-  transmission lag closes about ``1 + lead`` times faster;
-- human limits (``delay``, ``nm_lag``, ``preview_time``, ``noise``, ``noise_floor``,
-  ``noise_seed``) and presets (``preset=novice``, ``preset=expert``): see
-  :mod:`agents.human_limits`, sources there. The steering noise acts on half the belt
-  difference over the top belt speed; the lag on both belt commands.
-"""
+Parameters (``path:name=value,...``): ``assumed_friction``, ``margin``, ``brake`` [-],
+``lag`` [s], ``lookahead`` [s], ``min_lookahead`` [m], ``yaw_gain``, ``speed_gain`` [-],
+``slip_limit`` [rad], ``slip_gain`` [1/s], ``lead`` [-], and the human limits and
+presets of :mod:`agents.human_limits` (the steering noise acts on half the belt
+difference over the top belt speed, the lag on both belt commands). Each parameter's
+meaning and default: docs/drivers.md, "Parameters of path and gear"."""
 
 from __future__ import annotations
 

@@ -73,7 +73,7 @@ PLAN_DEFAULTS = {
 
 
 #: The steering law's parameters (:func:`belt_difference`), the path driver's and the gear
-#: driver's on a variable steer (the path driver's docstring gives their meaning).
+#: driver's on a variable steer (docs/drivers.md gives their meaning).
 STEER_DEFAULTS = {
     "yaw_gain": 1.0,
     "lead": 2.0,

@@ -7,28 +7,12 @@ take the events, ``advance(dt)`` moves the ramps on by ``dt`` seconds of driving
 ``action()`` is the env action. Keys that are not driving controls (pause, restart,
 quit) are the loop's (:data:`LOOP_KEYS`).
 
-**Belts** (``action_mode="tracks"``): pedals and a wheel over the mean belt speed ``m``
-and the difference ``d`` (fractions of ``max_track_speed``); the action is
-``clip([m - d, m + d], -1, 1)``, ``d > 0`` turning left.
+- **Belts** (``action_mode="tracks"``): pedals and a wheel over the mean belt speed
+  ``m`` and the difference ``d`` (fractions of ``max_track_speed``); the action is
+  ``clip([m - d, m + d], -1, 1)``, ``d > 0`` turning left.
+- **Gear** (``action_mode="gear"``): the action ``[gear, steer, throttle]`` indices.
 
-- ``up`` / ``down`` held ramp ``m`` up / down at :data:`PEDAL_RATE` per second; let go,
-  ``m`` stays (a hand throttle: no key to hold on a straight);
-- ``space`` held brakes: ``m`` ramps to 0 at :data:`BRAKE_RATE` per second;
-- ``left`` / ``right`` held turn the wheel at :data:`WHEEL_RATE` per second to
-  +-:data:`WHEEL_MAX`; let go, it returns to the centre at the same rate;
-- axis 0 puts the wheel at ``-value * WHEEL_MAX`` (stick left: turn left); axis 1 is
-  the pedal, ``m`` ramping at ``-value * PEDAL_RATE`` (stick forward: faster).
-
-**Gear** (``action_mode="gear"``): the action ``[gear, steer, throttle]`` indices.
-
-- ``w`` / ``s`` shift up / down one gear; ``up`` / ``down`` one throttle level;
-- ``left`` / ``right`` held steer: the fixed steer's left / right index at once; on a
-  variable steer the index ramps through its levels at :data:`STEER_LEVEL_RATE`
-  levels per second to full lock; let go, it returns to straight (at once / at the
-  same rate);
-- axis 0 picks the steer level in proportion; axis 1 the throttle level
-  (stick forward: more).
-"""
+What each key and axis does, at which rate: docs/human.md, "Keys, gamepad and scripts"."""
 
 from __future__ import annotations
 
