@@ -3,31 +3,15 @@ stopping on request.
 
 :class:`TaskStats` reads the episode-end infos (``infos[i]["episode"]`` from
 ``VecMonitor``, with the step info at done) of every episode that ends during a
-rollout, and records at the rollout's end, under ``task/``:
-
-- ``episodes``: episodes ended during the rollout;
-- ``success_rate``: share with ``is_success``;
-- ``loc_rate``, ``loc_<kind>``: share that lost control, in total and by kind (every
-  kind of :data:`tracked_env.task.loss_of_control.LOC_KINDS`, so each curve exists from the start);
-- ``timeout_rate``: share that neither finished nor lost control: the time limit
-  stopped them (so ``success_rate + loc_rate + timeout_rate = 1``);
-- ``mean_speed`` [m/s]: the info's ``mean_speed`` at done where the task provides it,
-  else ``progress / sim_time``, averaged over episodes;
-- ``ep_<term>``: mean per-episode sum of every ``reward_*`` term the infos carry (the
-  task names them; nothing here depends on which exist).
-
-SB3's own ``rollout/success_rate`` is dropped (its buffer is emptied before SB3 logs
-it): it was the same rate over another window (the last ``stats_window_size`` = 100
-episodes, across rollouts), so two differing success rates stood side by side in every
-table. ``rollout/ep_rew_mean`` and ``rollout/ep_len_mean`` stay SB3's (last 100).
-
+rollout, and records at the rollout's end, under ``task/``: ``episodes``,
+``success_rate``, ``loc_rate`` and ``loc_<kind>`` (every kind of
+:data:`tracked_env.task.loss_of_control.LOC_KINDS`), ``timeout_rate`` (the three rates
+sum to 1), ``mean_speed`` [m/s] (the info's, else ``progress / sim_time``) and
+``ep_<term>`` (the mean per-episode sum of every ``reward_*`` term the infos carry).
+SB3's own ``rollout/success_rate`` is dropped (another window over the same rate).
 With ``line_every=N`` it also prints one line over the episodes of every ``N``
-rollouts (what ``python -m train.ppo`` shows by default instead of SB3's tables).
-
-These are statistics of the *stochastic* training policy; the deterministic policy the
-final evaluation runs can differ either way (on the shipped models: about the same for
-``corner``, much worse for ``gear``, whose sampled steer duty-cycles; see docs/training.md).
-"""
+rollouts. These are statistics of the *stochastic* training policy; what each key
+means and how far they differ from the deterministic policy's: docs/training.md."""
 
 from __future__ import annotations
 

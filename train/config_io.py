@@ -1,21 +1,18 @@
 """Hyperparameters in RL Baselines3 Zoo YAML, and the run's ``config.yml``.
 
 A hyperparameter file maps env ids to PPO settings in the zoo's conventions, so
-``python -m rl_zoo3.train --algo ppo -conf FILE`` reads the same file:
-
-- ``n_envs``, ``n_timesteps``, ``policy`` and ``normalize`` are the zoo's own keys; every
-  other key is a ``stable_baselines3.PPO`` argument;
-- ``learning_rate`` and ``clip_range`` may be ``lin_<value>``: linear from ``value`` at
-  the start to 0 at the end of the planned timesteps;
-- ``normalize``: ``true``/``false``, or a string ``"dict(norm_obs=True, norm_reward=False)"``
-  of ``VecNormalize`` arguments;
-- ``policy_kwargs``: a string ``"dict(net_arch=[64, 64], activation_fn=nn.Tanh)"``,
-  evaluated safely (literals, ``dict(...)`` and ``nn.<Module>`` only).
+``python -m rl_zoo3.train --algo ppo -conf FILE`` reads the same file: ``n_envs``,
+``n_timesteps``, ``policy`` and ``normalize`` are the zoo's keys, every other key a
+``stable_baselines3.PPO`` argument; ``learning_rate`` and ``clip_range`` may be
+``lin_<value>`` (linear from ``value`` to 0 over the planned timesteps); ``normalize``
+is ``true``/``false`` or a string of ``VecNormalize`` arguments,
+``"dict(norm_obs=True, norm_reward=False)"``; ``policy_kwargs`` a string
+``"dict(net_arch=[64, 64], activation_fn=nn.Tanh)"``, evaluated safely (literals,
+``dict(...)`` and ``nn.<Module>`` only).
 
 A run's ``config.yml`` (written by :mod:`train.ppo`) holds the same settings after
 defaults under ``hyperparams``; :func:`load_hyperparams` accepts it in place of the
-zoo file, so a run can be repeated from its own config.
-"""
+zoo file, so a run can be repeated from its own config."""
 
 from __future__ import annotations
 

@@ -3,38 +3,16 @@
 Hyperparameters come from an RL Baselines3 Zoo file (``train/hyperparams/ppo.yml``,
 keyed by env id; see :mod:`train.config_io`), the env from
 :func:`tracked_env.adapters.sb3.make_vec_env` (the native batch: one kernel call per step).
-``DIR`` receives:
+``DIR`` receives ``config.yml`` (every setting after defaults, in zoo format, and the
+run's status, so ``--config DIR/config.yml`` repeats it), ``model.zip`` and
+``vecnormalize.pkl`` (what ``agents.load_driver("ppo:DIR", env)`` reads),
+``checkpoints/``, ``tb/``, ``train_<step>.monitor.csv`` per run segment and ``curve.png``.
+Ctrl-C or SIGTERM saves everything and exits with status 130 or 143; ``--resume DIR``
+continues towards the planned timesteps with the same schedule. The run ends by
+evaluating the deterministic policy and the env's classical driver on the same seeded
+episodes. ``--threads`` (default 1) sets torch's and numba's threads.
 
-- ``config.yml``: env id and kwargs, seed, n_envs, planned timesteps, every PPO setting
-  after defaults (zoo format, so ``--config DIR/config.yml`` repeats the run), and
-  under ``run`` the status, steps done, wall time, steps/s and package versions;
-- ``model.zip`` and ``vecnormalize.pkl`` (when the settings normalise): what
-  ``agents.load_driver("ppo:DIR", env)`` reads;
-- ``checkpoints/`` (periodic, with the normalisation statistics), ``tb/``
-  (TensorBoard), ``train_<step>.monitor.csv`` (one per run segment;
-  ``stable_baselines3.common.monitor.load_results(DIR)`` joins them);
-- ``curve.png``: the training curve of every segment so far (:mod:`train.curve`),
-  drawn when the run ends, finished or interrupted.
-
-The planned timesteps are rounded up to whole rollouts (``n_steps * n_envs``), so the
-linear schedules end at exactly 0. Ctrl-C or SIGTERM saves everything and exits with
-status 130 or 143; ``--resume DIR`` continues towards the planned timesteps (or a larger
-``--timesteps``) with the same schedule: progress is counted from the planned total,
-never restarted. A run stopped mid-rollout counts only its whole rollouts (nothing was
-trained on the one being collected), so a resumed run ends on its plan. ``config.yml``
-keeps the command that made the run (``run.command``) and adds each ``--resume``
-(``run.resumed_with``); the final evaluation's episodes and seed (``eval_plan``) are
-the run's own unless given again. The run ends by evaluating the deterministic policy
-and the classical driver for the env on the same seeded episodes.
-
-Threads: ``--threads`` (default 1) sets torch's and numba's. SB3's PPO alternates
-between the rollout (numba kernel) and the update (torch), so either could use both
-cores, but when anything else runs on the other core the threads of one parallel
-region wait for each other: measured here with other processes busy, 9-19k training
-steps/s with one thread against 0.9-4k with two (18.9k against 1.4k in one run). One
-thread also leaves the second core for a second seed or an evaluation. (Not measured
-on an idle machine, where two may win slightly: try ``--threads 2``.)
-"""
+What each file holds, resuming, and why one thread (measured): docs/training.md."""
 
 from __future__ import annotations
 
