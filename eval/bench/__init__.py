@@ -5,37 +5,14 @@
     python -m eval.bench train [--quick] [--timesteps N] [--threads N] [--out PATH]
     python -m eval.bench ray [--quick] [--driver SPEC] [--episodes N] [--workers N] [--out PATH]
 
-``physics``: the kernel's speed through :meth:`VehicleBatch.step` (control interval
-0.1 s, the validated default substep) over a realistic manoeuvre: steer steps into
-third-gear turns on uniform mu 0.84, the vehicles of a batch spread over 1-6 m/s.
-It reports milliseconds per simulated second and the real-time factor for one vehicle
-and for batches, vehicle-seconds per wall second, and the serial against the parallel
-batch kernel at N = 64 (``VehicleBatch(parallel=False / True)``). The JIT is warmed
-up first; the cases take turns repeat by repeat and each figure is the best of its
-repeats (the median is reported beside it). Other processes' CPU use during the run
-is measured and warned of.
-
-``env``: env steps per second as a user's loop sees them (actions from the seeded
-action space, drawn beforehand; autoreset/reset included) for the single envs
-through ``gymnasium.make``, the native vector env at N = 1, 16, 64, 256, and the SB3
-adapter at N = 64; beside them the physics step alone at N = 256 (``VehicleBatch.step``
-under random third-gear commands, no task work) and the vector env's cost over it, in
-the same run. Gymnasium's ``Pendulum-v1`` (and MuJoCo's ``HalfCheetah-v5`` when
-installed) are timed in the same run as reference points.
-
-``train``: PPO training steps per second (``model.learn``, warm-up rollout untimed)
-with the shipped hyperparameters (``train/hyperparams/ppo.yml``) on both envs, and
-SB3's default PPO on ``Pendulum-v1`` in the same run (:func:`train.bench.measure_all`);
-the target is 6,000 steps/s on ``CVRT-Corner-v0`` on 2 cores.
-
-``ray``: a loss-of-control sweep (the ``standard`` set, 200 episodes per condition)
-run serially and on a local Ray cluster in the same run, with Ray's cost over serial
-against the 15% allowed, the per-task cost and work, and the scaling model
-(:mod:`.cluster`; needs the ``[ray]`` extra).
+``physics``: the kernel's speed through :meth:`VehicleBatch.step`, one vehicle and
+batches; ``env``: env steps per second of the single, vector and SB3 envs beside
+``Pendulum-v1``; ``train``: PPO training steps per second with the shipped
+hyperparameters; ``ray``: a loss-of-control sweep serially and on a local Ray cluster.
+What each times, how, its targets and the figures measured: docs/performance.md.
 
 A new benchmark is a function ``run(args) -> dict``, a ``render(dict) -> str`` and an
-entry in :data:`SUBCOMMANDS`; ``--out`` and ``--quick`` come with every subcommand.
-"""
+entry in :data:`SUBCOMMANDS`; ``--out`` and ``--quick`` come with every subcommand."""
 
 from __future__ import annotations
 

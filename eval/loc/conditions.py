@@ -3,22 +3,13 @@ or a named, versioned evaluation set; each condition's reset options; and the se
 episode ``k`` of a condition, which depends only on the sweep's seed, the condition's
 values and ``k`` (never on batch size, order or workers).
 
-Axes:
-
-- ``friction`` [-]: the road's friction coefficient (the base friction of a patch,
-  split or step scenario);
-- ``radius`` [m]: the corner's centreline radius;
-- ``speed`` [m/s]: the demanded pace (``target_speed``); the vehicle enters at it;
-- ``patch``: ``none`` (uniform friction), ``corner`` (a low-friction patch on the
-  corner), ``split`` (one half of the road slippery), ``step`` (a friction step near
-  the corner entry); the low friction is the env's ``low_friction`` draw (0.1-0.3 by
-  default), capped at the road's ``friction`` so a patch is never grippier than the
-  road;
-- ``layout``: the double lane change's cone layout, ``iso3888-1`` or ``iso3888-2``
-  (the reset option ``layout`` of ``CVRT-LaneChange-v0``; other envs refuse it).
-
-An axis left out takes the env's own per-episode draw.
-"""
+Axes: ``friction`` [-] (the road's, the base friction of a patch, split or step
+scenario), ``radius`` [m] (the corner's centreline radius), ``speed`` [m/s] (the
+demanded pace, also the entry speed), ``patch`` (``none``, ``corner``, ``split``,
+``step``; the low friction is the env's ``low_friction`` draw capped at the road's
+``friction``) and ``layout`` (``iso3888-1`` or ``iso3888-2``, the reset option of
+``CVRT-LaneChange-v0`` only). An axis left out takes the env's own per-episode draw.
+Each axis and named set in full: docs/eval-loc.md, "Options" and "Named sets"."""
 
 from __future__ import annotations
 
