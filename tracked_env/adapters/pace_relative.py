@@ -6,23 +6,13 @@ The policy's belt speeds are taken *relative to the demanded pace*: the env rece
     env action = clip(a + v_t / max_track_speed, -1, 1)   (both belts, ``v_t`` in m/s)
 
 so an untrained policy (mean 0) drives straight at the pace instead of standing on the
-brakes. PPO on the raw belt action learned to stand still (0% success after 4M steps,
-against 88% with this action; see docs/training.md). The env's action
-space is unchanged, ``Box(-1, 1, (2,))``; ``v_t`` is read from the raw observation
-(``target_speed``), so stack the wrapper *inside* any observation normalisation:
-
-- :class:`PaceRelativeAction`: a ``gymnasium.ActionWrapper`` over one env
-  (``PaceRelativeAction(gym.make("CVRT-Corner-v0"))``; in a ``SyncVectorEnv``, around
-  each env before the other wrappers);
-- :class:`PaceRelativeVectorAction`: a ``gymnasium.vector.VectorActionWrapper`` over the
-  native vector env (``gym.make_vec(..., vectorization_mode="vector_entry_point")``), in
-  any autoreset mode: the offset of an env follows the observation it last returned;
-- :class:`PaceRelativeMap`: the map itself, which both, the SB3 ``VecEnv`` form
-  (``tracked_env.adapters.sb3.VecPaceRelativeAction``, what ``python -m train.ppo`` trains with) and
-  the ``ppo:`` driver apply.
-
-Imports only Gymnasium and NumPy (no SB3, no torch).
-"""
+brakes. ``v_t`` is read from the raw observation (``target_speed``), so stack the
+wrapper *inside* any observation normalisation. :class:`PaceRelativeAction` wraps one
+env, :class:`PaceRelativeVectorAction` the native vector env (any autoreset mode),
+:class:`PaceRelativeMap` is the map itself (also applied by
+``tracked_env.adapters.sb3.VecPaceRelativeAction`` and the ``ppo:`` driver). Imports
+only Gymnasium and NumPy. Why, with measurements, and how to stack it in each library:
+docs/training.md, "The pace-relative action"."""
 
 from __future__ import annotations
 

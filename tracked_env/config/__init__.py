@@ -3,30 +3,15 @@
 :data:`SETTINGS` is the table of every constructor kwarg: its name, the config section
 and field it sets, the parser that checks it (with its bounds and unit) and what it
 means. It drives :func:`make_config` (``gymnasium.make(id, **kwargs)``, the RL Zoo's
-``--env-kwargs``), the checks the config types run on themselves (an
-:class:`EnvConfig` built directly is checked as strictly as one built from kwargs),
-the reset options (:data:`OPTIONS`, whose bounds are the kwargs'), the env docstring
-and the docs' settings page (:func:`settings_markdown`). A whole configuration can be passed
-as one object, ``gymnasium.make(id, config=EnvConfig(...))``, and round-trips through
-YAML (:func:`to_yaml`, :func:`from_yaml`).
+``--env-kwargs``), the checks the config types run on themselves, the reset options
+(:data:`OPTIONS`), the env docstring and the docs' settings page
+(:func:`settings_markdown`). A whole configuration can be passed as one object,
+``gymnasium.make(id, config=EnvConfig(...))``, and round-trips through YAML
+(:func:`to_yaml`, :func:`from_yaml`).
 
 Units: SI; angles in radians (an angle that only makes sense in degrees is rejected
-with a hint). Every bad value raises ``ValueError`` naming it.
-
-The modules, lowest first (each imports only those above it):
-
-- :mod:`~tracked_env.config.choices`: the fixed choices (scenarios, action modes, ...);
-- :mod:`~tracked_env.config.parsers`: the value parsers (``Number``, ``Span``, ...);
-- :mod:`~tracked_env.config.tree`: nested values as plain data and back;
-- :mod:`~tracked_env.config.specs`: the domain's parsers (vehicle, friction, course);
-- :mod:`~tracked_env.config.table`: :data:`SETTINGS`;
-- :mod:`~tracked_env.config.sections`: course, friction, events and reward sections;
-- :mod:`~tracked_env.config.env_config`: :class:`EnvConfig` and its cross-section checks;
-- :mod:`~tracked_env.config.yaml_io`: the YAML round trip;
-- :mod:`~tracked_env.config.kwargs`: :func:`make_config` and ``--env-kwargs``;
-- :mod:`~tracked_env.config.options`: the reset options;
-- :mod:`~tracked_env.config.markdown`: :func:`settings_markdown`.
-"""
+with a hint). Every bad value raises ``ValueError`` naming it. The package's modules,
+lowest first: docs/layout.md, "The config package"."""
 
 from .choices import (
     ACTION_MODES,

@@ -1,33 +1,18 @@
 """Native Gymnasium vector env: N vehicles advanced by one kernel call per step.
 
-Both of Gymnasium's autoreset modes, chosen by the constructor kwarg ``autoreset_mode``
-(an :class:`~gymnasium.vector.AutoresetMode` or its value, ``"SameStep"`` or
-``"NextStep"``; through ``gymnasium.make_vec(id, num_envs=N,
-vectorization_mode="vector_entry_point", autoreset_mode=...)``) and shown in
-``metadata["autoreset_mode"]``:
-
-- ``SAME_STEP`` (the default): an env that terminates or truncates is reset within the
-  same ``step``; the observation returned is the new episode's first, the last one is
-  in ``info["final_obs"]`` and its info in ``info["final_info"]``, each with its
-  ``_key`` mask.
-- ``NEXT_STEP`` (what CleanRL-style loops expect): the step that ends an episode
-  returns its last observation and info; the next ``step`` ignores that env's action,
-  resets it and returns the new episode's first observation, with reward 0 and
-  neither terminated nor truncated.
-
-- ``DISABLED``: nothing resets by itself; reset the envs you choose with
-  ``reset(options={"reset_mask": mask})`` (Gymnasium's partial reset) or
-  :meth:`DrivingVectorEnv.reset_each` with a ``mask``, each with its own seed and
-  options (how the loss-of-control evaluation gives every episode its own seed).
-  Stepping while an env's episode has ended raises ``ResetNeeded`` naming the envs
-  to reset (as Gymnasium's own vector envs refuse it): an ended episode is never
-  simulated on, nor paid reward.
-
-Either way the results equal ``gymnasium.vector.SyncVectorEnv(..., autoreset_mode=...)``
-over N single envs. The time limit (``max_episode_steps``) is applied here. All the
-vehicles that reset in a step start their episodes in one batched call, each drawing
-from its own env's generator exactly as a single env would.
-"""
+Gymnasium's three autoreset modes, chosen by the constructor kwarg ``autoreset_mode``
+(an :class:`~gymnasium.vector.AutoresetMode` or its value; through
+``gymnasium.make_vec(id, num_envs=N, vectorization_mode="vector_entry_point",
+autoreset_mode=...)``) and shown in ``metadata["autoreset_mode"]``: ``SAME_STEP`` (the
+default; the last observation and info in ``info["final_obs"]`` and
+``info["final_info"]``, each with its ``_key`` mask), ``NEXT_STEP`` (the next ``step``
+ignores the ended env's action and resets it, reward 0) and ``DISABLED`` (reset the
+envs you choose with ``reset(options={"reset_mask": mask})`` or
+:meth:`DrivingVectorEnv.reset_each`; stepping an ended episode raises ``ResetNeeded``).
+The results equal ``gymnasium.vector.SyncVectorEnv(..., autoreset_mode=...)`` over N
+single envs; the time limit (``max_episode_steps``) is applied here. All the vehicles
+that reset in a step start in one batched call, each drawing from its own env's
+generator. Each mode in full: docs/environments.md, "Vectorisation and Stable-Baselines3"."""
 
 from __future__ import annotations
 

@@ -6,21 +6,13 @@ takes ``mu_in``, every other cell ``mu_out``. Map m covers ``ny[m] x nx[m]`` cel
 ``cell[m]`` metres from corner ``(x0[m], y0[m])``; cell (i, j)'s centre is
 ``(x0 + (i + 0.5) cell, y0 + (j + 0.5) cell)``.
 
-The maps are built in tiles (:mod:`tracked_env.physics.friction_tiles`) in two
-passes, so that a map's memory is known before it is allocated (:func:`plan_fields`
-returns it, :func:`fill_fields` allocates and fills):
-
-1. every cell centre of a tile is sampled until two differ (a mixed tile: the rest
-   wait for pass 2) or all agree (a uniform tile: done);
-2. the mixed tiles, the only ones stored, are sampled in full.
-
-A small map (:data:`DENSE_CELLS`) is instead sampled whole into a bounded scratch grid
-in pass 1 and its mixed tiles copied from it in pass 2: each cell sampled once.
-
-So every cell takes the value the dense grid of the same rule gives, bit for bit.
-Serial on purpose: a ``prange`` version of the dense sampler measured slower on a busy
-2-core machine (a short parallel region waits for its slowest thread).
-"""
+Two passes over the tiles (:mod:`tracked_env.physics.friction_tiles`), so a map's
+memory is known before it is allocated: :func:`plan_fields` samples each tile's cell
+centres until two differ (mixed) or all agree (uniform) and returns the memory;
+:func:`fill_fields` allocates and samples the mixed tiles in full. A small map
+(:data:`DENSE_CELLS`) is sampled whole once into a bounded scratch grid instead. Every
+cell takes the value the dense grid of the same rule gives, bit for bit. Serial on
+purpose (measured): docs/physics.md, "Friction maps"."""
 
 from __future__ import annotations
 

@@ -6,7 +6,7 @@ map's ny x nx cells holds ``pool[table[(j // T) * ntx + i // T], j % T, i % T]``
 (:class:`.friction.FrictionMap`). The rest of the kernel sees only
 :func:`sample_point_friction`'s ``mu`` (2, n_links + 2), so the map's representation
 can change here alone. [P] assumes one friction coefficient; a map per link is this
-model's extension (``../shared/DESIGN.md`` section 2).
+model's extension (docs/physics.md, "Friction maps").
 """
 
 from __future__ import annotations

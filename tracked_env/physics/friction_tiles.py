@@ -1,23 +1,18 @@
 """Tiling a friction map: the steps shared by every map builder.
 
 A map of ny x nx cells is cut into T x T tiles (T = :data:`.layout.MAP_TILE`; the last
-row and column of tiles reach past the map, and their cells there repeat the nearest
-map cell, which the sampling's clamp never reads). A builder
-
-1. classifies each tile: ``mixed[t]``, or else the one value ``value[t]`` all its cells
-   hold (:func:`classify_grid` for a dense grid; ``tracked_env.ground.friction_fields`` for a
-   course-frame field);
-2. numbers the tiles (:func:`number_tiles`): a map's uniform tiles of one value share
-   one constant tile, numbered first in order of first appearance (row by row), then
-   its mixed tiles in row order, each its own. The count is the map's memory, known
-   before anything is allocated;
-3. allocates the pool and fills the constant tiles (:func:`fill_constant_tiles`) and
-   the mixed ones (:func:`fill_grid_tiles`, or the field's own).
-
-Tiles of many maps are numbered in one call: map m's tiles are
-``[tile_start[m], tile_start[m + 1])`` of the flat arrays, row-major over its
-``ntx[m]`` tile columns. Values compare bit for bit (0.0 and -0.0 differ).
-"""
+row and column of tiles reach past the map, their cells there repeating the nearest map
+cell, which the sampling's clamp never reads). A builder classifies each tile
+(``mixed[t]``, or else the one value ``value[t]`` all its cells hold:
+:func:`classify_grid` for a dense grid, ``tracked_env.ground.friction_fields`` for a
+course-frame field); numbers the tiles (:func:`number_tiles`: a map's uniform tiles of
+one value share one constant tile, numbered first in order of first appearance, then
+its mixed tiles in row order; the count is the map's memory, known before anything is
+allocated); then allocates the pool and fills the constant tiles
+(:func:`fill_constant_tiles`) and the mixed ones (:func:`fill_grid_tiles`, or the
+field's own). Tiles of many maps are numbered in one call: map m's are
+``[tile_start[m], tile_start[m + 1])`` of the flat arrays, row-major over its ``ntx[m]``
+tile columns. Values compare bit for bit (0.0 and -0.0 differ)."""
 
 from __future__ import annotations
 

@@ -1,32 +1,18 @@
 """Every physical and numerical parameter of the CVR(T) model, with unit and source.
 
-Source abbreviations used below:
+Sources: **[P] Table 1 / Table 2**: D. J. Purdy, "Development of a six degree of freedom
+tracked vehicle model", Cranfield University; **assumed**: not given in the paper, the
+comment says why the value was chosen; **[CVR(T)]**: public data on the CVR(T) family
+(mass, engine, transmission, top speed, hull dimensions; listed on docs/physics.md,
+"Parameters"). Beyond the paper, ``RunContactParams``, ``BumpStopParams`` and
+``DriveParams`` add what the real vehicle has (track-run contacts, bump stops, drive
+and brake limits); each is inactive in the paper's validation manoeuvres, and
+:func:`paper_model` switches all three off to give the paper's model exactly.
 
-- **[P] Table 1 / Table 2**: D. J. Purdy, "Development of a six degree of freedom
-  tracked vehicle model", Cranfield University (``../shared/reference``).
-- **assumed**: not given in the paper; the comment says why the value was chosen.
-- **[CVR(T)]**: public data on the CVR(T) family as collected in issue 7 (combat mass
-  7.8-8.1 t; Jaguar J60 4.2 L petrol engine, 190 bhp = 142 kW at 4750 rpm, later the
-  Cummins BTA 5.9, 190 hp; TN15X seven-speed controlled-differential transmission; top
-  speed about 80 km/h; hull length 4.79 m, width 2.23 m, ground clearance 0.35 m;
-  0.45 m tracks; five road wheels a side, front sprocket, rear idler, no return
-  rollers). Road-wheel travel, bump-stop clearance, sprocket and idler heights, track
-  run angles, braking and acceleration figures are not public: those values below are
-  assumptions, each with how it was chosen.
-
-Beyond the paper (``RunContactParams``, ``BumpStopParams``, ``DriveParams``): the
-paper's model has no pitch equilibrium beyond about 0.56 g of deceleration and ideal
-belt-speed sources, so hard braking or full throttle pitches the hull over its end
-stations. These three groups add what the real vehicle has; each is inactive in the
-paper's validation manoeuvres, and :func:`paper_model` switches all three off to give
-the paper's model exactly.
-
-Parameters are grouped in small ``NamedTuple`` types of floats so they can be passed
-straight into the numba kernels. Derived quantities (static sinkage, unloaded station
-depth, station positions, kinematic turn radius) come from functions here, never from
-stored copies, so changing a base parameter cannot leave a stale derived one behind.
-Station and link positions are derived in :func:`.geometry.geometry`.
-"""
+Parameters are small ``NamedTuple`` types of floats, passed straight into the numba
+kernels. Derived quantities (static sinkage, unloaded station depth, station
+positions, kinematic turn radius) come from functions here (station and link positions
+from :func:`.geometry.geometry`), never from stored copies."""
 
 from __future__ import annotations
 
@@ -132,7 +118,7 @@ class RunContactParams(NamedTuple):
     # unloaded point that is a run angle of atan(0.22 / 0.7) = 17 deg; under steady
     # braking the front stations compress as well, so the run meets the ground at
     # about 7.5 deg of pitch (0.5 g) and holds 9.6 deg at 0.9 g (measured,
-    # tests/physics/test_limits.py), the 10-15 deg the issue's geometry suggests.
+    # tests/physics/test_limits.py), within the 10-15 deg such a run geometry suggests.
     front_clearance: float = 0.22
     rear_clearance: float = 0.22
     # k_r [N/m]: contact stiffness, each contact. Assumed: the sprocket and idler are
@@ -219,7 +205,7 @@ class DriveParams(NamedTuple):
     # it also keeps braking on command below 12 deg of pitch.
     brake_accel: float = 4.9
     # V_max [m/s]: limit of the mean commanded belt speed, forward and reverse: [P]
-    # Table 1's seventh gear, 21.66 m/s = 78 km/h (the issue's "about 80 km/h"; the
+    # Table 1's seventh gear, 21.66 m/s = 78 km/h ([CVR(T)]: "about 80 km/h"; the
     # reverse range is assumed as fast, having no figure for it).
     max_speed: float = 21.66
 

@@ -1,31 +1,18 @@
 """The right-hand side of the CVR(T) equations of motion: the time derivative of a state.
 
-Model (Purdy, "Development of a six degree of freedom tracked vehicle model"; the
-equations are written out in ``../shared/DESIGN.md`` section 2):
+Model ([P]; written out on docs/physics.md, "The model"): the hull a rigid body, full
+nonlinear Newton-Euler equations in body axes, ZYX Euler angles (:mod:`.rigid_body`);
+ten one-sided spring-damper wheel stations, eq. (1) (:mod:`.stations`); each station's
+force shared by its links, eq. (5), every link sliding with the velocity of the hull
+point at its ground contact less the belt speed, eq. (2), under Coulomb friction
+against its total sliding velocity, eqs. (3)-(4), regularised as ``F = -mu F_zl s /
+sqrt(|s|^2 + eps^2)`` (:mod:`.coulomb`); the forces act at the contacts, eq. (6)
+(:mod:`.track_links`); a first-order belt lag each track (:mod:`.belt_rates`). Beyond
+the paper (switched off by :func:`.parameters.paper_model`): track-run contacts
+(:mod:`.run_contacts`), bump stops (:func:`.stations.bump_stop_force`) and drive and
+brake limits (:func:`.belt_rates.limit_belt_rates`).
 
-- hull: rigid body, full nonlinear Newton-Euler equations in body axes, ZYX Euler
-  angles, gravity; no small-angle simplification (:mod:`.rigid_body`);
-- ten one-sided spring-damper wheel stations, eq. (1); the compression is the depth of
-  the station's unloaded contact point below the (level, rigid) ground (:mod:`.stations`);
-- each station's force is shared by its links, eq. (5); every link slides with the
-  velocity of the hull point at its ground contact less the belt speed, eq. (2); the
-  Coulomb friction opposes the link's *total* sliding velocity, eqs. (3)-(4), with the
-  singularity at zero slip regularised: ``F = -mu F_zl s / sqrt(|s|^2 + eps^2)``
-  (:mod:`.coulomb`);
-- friction and normal forces act at the ground contact points, so they produce roll,
-  pitch and yaw moments, eq. (6) (:mod:`.track_links`);
-- transmission: a first-order lag from commanded to actual belt speed, each track
-  (:mod:`.belt_rates`).
-
-Beyond the paper (each switched off by :func:`.parameters.paper_model`): one-sided
-contacts at the sprocket and idler ends of each track run, carrying belt-driven friction
-like a link (:mod:`.run_contacts`); progressive bump stops at every station
-(:func:`.stations.bump_stop_force`); drive and brake limits on the belts' mean rate
-(:func:`.belt_rates.limit_belt_rates`).
-
-All arrays are float64 in SI units; indices are the names in :mod:`.layout`.
-Nothing here allocates Python objects or draws random numbers.
-"""
+Float64 SI arrays indexed by :mod:`.layout`'s names; no Python objects, no random numbers."""
 
 from __future__ import annotations
 

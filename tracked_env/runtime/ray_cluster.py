@@ -3,25 +3,15 @@ local one that listens on loopback only.
 
 Nothing here imports Ray at module level: ``import tracked_env`` never needs it. The
 ``[ray]`` extra pins the version this was tested with (:data:`RAY_VERSION`).
-
-- **An existing cluster**: ``address`` (or the ``RAY_ADDRESS`` environment variable),
-  e.g. ``ray://head:10001`` or ``head:6379``. Its nodes must have this package (same
-  version) installed; results come back to the calling process, so the nodes need no
-  shared file system.
-- **A local cluster** (no address): a new one-node cluster (never a ``ray start``
-  cluster found on the machine) sized to the machine (Ray's CPU count unless
-  ``num_cpus`` says otherwise), no dashboard, usage statistics off, every
-  listener on 127.0.0.1. Ray rewrites a loopback node address to a routable one and then
-  binds every interface; the private setting ``RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0``
-  keeps a single-node cluster on 127.0.0.1. It is undocumented, so
-  ``tests/test_ray.py::test_local_cluster_listens_on_loopback_only`` guards it.
-
-Workers get :data:`WORKER_ENV`: one numba (and OpenMP/MKL) thread each, so N workers
-use N cores and never oversubscribe them, and numba's ``workqueue`` layer. The jitted
-kernels are cached (``cache=True``) beside their sources, so every worker on a node
-loads the same compiled code instead of compiling per task; ``NUMBA_CACHE_DIR``, if set
-here, is passed on to the workers.
-"""
+An existing cluster: ``address`` (or ``RAY_ADDRESS``), e.g. ``ray://head:10001`` or
+``head:6379``; its nodes need this package (same version), and results come back to
+the calling process. A local cluster (no address): a new one-node cluster sized to the
+machine (or ``num_cpus``), no dashboard, usage statistics off, every listener on
+127.0.0.1 (through the private, undocumented ``RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER=0``,
+guarded by ``tests/runtime/test_ray_cluster.py::test_local_cluster_listens_on_loopback_only``).
+Workers get :data:`WORKER_ENV`: one numba (and OpenMP/MKL) thread each and numba's
+``workqueue`` layer; they load the cached kernels, and ``NUMBA_CACHE_DIR``, if set here,
+is passed on. The why of each: docs/ray.md."""
 
 from __future__ import annotations
 

@@ -1,21 +1,17 @@
 """The corner task: an episode-state type and one pure, vectorised function per rule.
 
-Where each rule lives, and the test that pins it (``tests/envs/``):
-
-- what counts as a loss of control (spin-out, rollover, road departure, numerical):
-  :func:`tracked_env.task.loss_of_control.loss_of_control`; ``test_task_rules.py``
-- where a vehicle is on its course: :func:`~.tracking.locate_on_course`; ``test_task_rules.py``
-- what a step is worth: :func:`~.reward.reward_terms`; ``test_task_rules.py``
+- what counts as a loss of control: :func:`~.loss_of_control.loss_of_control`;
+- where a vehicle is on its course: :func:`~.course_position.locate_on_course`;
+- what a step is worth: :func:`~.reward.reward_terms`;
 - when an episode ends, and whether it succeeded: :func:`~.outcome.judge_step`;
-  ``test_task_rules.py``
 - what the agent sees: :func:`~.observation.observe` over the one table
-  :func:`~.observation.observation_rows`; ``test_observation_table.py``
-- how an episode starts: :func:`~.episode.sample_episode`; ``test_task_rules.py``
-- what an action commands: :func:`tracked_env.task.actions.command`; ``test_actions.py``
+  :func:`~.observation.observation_rows`;
+- how an episode starts: :func:`~.episode.sample_episode`;
+- what an action commands: :func:`~.actions.command`.
 
-:class:`~.core.DrivingTask` holds the batch and the episode state and narrates the
-rules in its ``step``; the envs adapt it and contain none of them.
-"""
+:class:`~.driving_task.DrivingTask` holds the batch and the episode state and narrates
+the rules in its ``step``; the envs adapt it and contain none of them. The test that
+pins each rule (``tests/task/``): docs/layout.md, "Where each rule is decided"."""
 
 from .course_position import CoursePosition, locate_on_course
 from .driving_task import DrivingTask

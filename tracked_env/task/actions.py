@@ -6,25 +6,12 @@ and the one mapping from an action to belt commands.
   are clipped (as SB3 does for Box actions); NaN or inf raise.
 - ``gear`` (``CVRT-CornerGear-v0``): ``MultiDiscrete([7, S, K])``: gear index 0..6
   (gears 1..7), steer index 0..S-1, throttle index 0..K-1 (fraction ``i/(K-1)`` of the
-  gear's maximum speed). Out-of-range indices raise. The steer system
-  (``steering``):
-
-  - ``"fixed"`` (default), ``S = 3``: 0 left, 1 straight, 2 right, at the gear's
-    fixed steer ratio: the CVR(T)'s controlled differential
-    (:func:`differential_speeds`).
-  - ``"variable"``, ``S = steer_levels`` (L, odd): index i is the steer fraction
-    ``s = (L - 1 - 2 i) / (L - 1)``, +1 full left (index 0) to -1 full right, 0 in
-    the middle; the belt speed difference is ``s A`` times the fixed steer's at that
-    gear and throttle (:func:`variable_steer_speeds`: proportional to the fraction
-    and to engine speed), so 3 levels are the fixed steer, to the bit.
-
-  ``steer_authority`` A (default 1) scales either system's difference. No steer servo
-  lag is modelled: the transmission's 1 s first-order lag on each belt (kernel) already
-  filters every belt command, and a steer unit's servo (a hydrostatic unit's swash
-  plate: an assumed tenth of a second or so) is much faster than that. No pivot turn
-  in neutral: the gear index has no neutral, and adding one would change the default
-  action space.
-"""
+  gear's maximum speed); out-of-range indices raise. ``steering="fixed"`` (``S = 3``:
+  left, straight, right at the gear's steer ratio, :func:`differential_speeds`) or
+  ``"variable"`` (``S = steer_levels``, index i the fraction ``(L - 1 - 2 i) / (L - 1)``
+  of the full difference, :func:`variable_steer_speeds`); ``steer_authority`` scales
+  either. The laws and their assumptions (no steer servo lag, no pivot turn in
+  neutral): docs/actions.md, "Steering systems"."""
 
 from __future__ import annotations
 

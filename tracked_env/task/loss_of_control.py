@@ -6,16 +6,13 @@ priority, highest first, when several hold in one step):
 
 - ``"numerical"``: the integrator diverged (the kernel's status is not OK);
 - ``"rollover"``: every station of one side unloaded at some substep, or the step's
-  peak |roll| beyond ``rollover_roll``, or its peak |pitch| beyond ``rollover_pitch``
-  (tipping over the vehicle's end);
+  peak |roll| beyond ``rollover_roll``, or its peak |pitch| beyond ``rollover_pitch``;
 - ``"spin_out"``: the step's peak |side slip| beyond ``spin_out_side_slip`` while the
-  speed exceeds ``spin_out_min_speed`` (side slip is the angle of the velocity from
-  the heading, so reversing counts too);
+  speed exceeds ``spin_out_min_speed`` (reversing counts too);
 - ``"road_departure"``: the centre of mass beyond the road edge at the end of the step.
 
 The peaks come from the kernel's substeps, so nothing between two control steps is
-missed. Vectorised over a batch: every argument has a leading axis N.
-"""
+missed. Vectorised over a batch: every argument has a leading axis N."""
 
 from __future__ import annotations
 

@@ -1,35 +1,17 @@
-"""What a step is worth: the reward's terms, each reported in ``info``.
+"""What a step is worth: the reward's terms, each reported in ``info``; the reward is
+their sum, in this order.
 
-Per control step of ``dt`` seconds (weights from :class:`~tracked_env.config.RewardConfig`),
-with ``ds`` the metres gained along the centreline, ``v_t`` the demanded pace and ``L``
-the course length:
-
-- ``reward_pace`` = ``-w_t * (1 - min(ds, v_t dt) / (v_t dt)) * dt``: the time lost
-  against the pace, per second (zero at or above it, ``-w_t dt`` standing still);
-- ``reward_progress`` = ``w_p * min(ds, v_t dt) / v_t``: progress in seconds of the
-  pace (a whole course is worth ``w_p L / v_t`` however fast it is driven; metres
-  beyond the pace earn nothing, reversing loses what it undoes);
-- ``reward_overspeed`` = ``-w_o * max(0, ds / (v_t dt) - 1) * dt``: driving faster than
-  the pace asks, per second and per unit of excess (1.5 times the pace for a second
-  costs ``w_o / 2``): the pace is the one a study asks about, not a minimum;
-- ``reward_lateral`` = ``-w_l * (e / half width)^2 * dt``: off-centre, per second
-  (zero on open ground, which has no centreline);
-- ``reward_loss_of_control`` = ``-w_c`` on the episode's first loss of control only;
-- ``reward_finish`` = ``+w_f`` on reaching the end without ever losing control;
-- ``reward_late`` = ``-min(w_late * max(0, t - L / v_t), w_f)`` on that same step:
-  every second behind the pace at the finish, up to the whole bonus;
-- ``reward_cone_strike`` = ``-w_s`` on the episode's first cone strike (courses with
-  gates; the finish is forfeit too, as after a loss of control).
-
-The reward is their sum, in that order. There is no cost per step of living, so
-ending an episode early is never a way out. The trade-off, with the defaults (w_p 1,
-w_f 45, w_late 3/s, w_c 20): finishing at the pace scores ``L / v_t + 45``; every
-second behind it costs 3, so a corner taken slower costs time; finishing however late
-scores at least ``L / v_t`` (the charge stops at the bonus), at least what stopping
-short of the end scores, so stopping is never better than finishing; a loss of
-control forfeits the finish and costs 20 more, worse than any slowness and worse than
-stopping.
-"""
+Per control step of ``dt`` [s] (weights from :class:`~tracked_env.config.RewardConfig`),
+with ``ds`` [m] gained along the centreline, ``v_t`` [m/s] the demanded pace, ``L`` [m]
+the course length and ``c = min(ds, v_t dt)``: ``reward_pace`` = ``-w_t (1 - c / (v_t
+dt)) dt``; ``reward_progress`` = ``w_p c / v_t``; ``reward_overspeed`` = ``-w_o max(0,
+ds / (v_t dt) - 1) dt``; ``reward_lateral`` = ``-w_l (e / half width)^2 dt`` (zero on
+open ground); ``reward_loss_of_control`` = ``-w_c`` on the first loss of control;
+``reward_finish`` = ``+w_f`` on reaching the end without ever losing control;
+``reward_late`` = ``-min(w_late max(0, t - L / v_t), w_f)`` on that step;
+``reward_cone_strike`` = ``-w_s`` on the first cone strike (the finish is forfeit too).
+No cost per step of living. Each term's meaning and the trade-off the default weights
+make: docs/environments.md, "Reward"."""
 
 from __future__ import annotations
 
