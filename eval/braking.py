@@ -34,7 +34,7 @@ from tracked_env.physics import (
 )
 from tracked_env.physics import layout as L
 
-SPEED = 12.0  # [m/s] initial speed (the figure)
+SPEED = 12.0  # [m/s] initial speed (docs/physics.md's braking figure)
 MU = 0.84  # [-] the paper's validated dry friction
 DURATION = 10.0  # [s] long enough for the limited vehicle to come to rest
 SAMPLE_DT = 0.01  # [s] history sampling (one substep)

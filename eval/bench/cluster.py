@@ -22,7 +22,8 @@ from pathlib import Path
 
 from .timing import OtherLoad, busy_warning, table, verdict
 
-#: Ray's cost over the serial sweep of the same work that issue 10 allows [-]
+#: Ray's cost over the serial sweep of the same work that is allowed [-] (docs/performance.md,
+#: "Ray")
 TARGET_OVERHEAD = 0.15
 FULL = {"set": "standard", "episodes": 200, "task_episodes": 500}
 QUICK = {"set": None, "episodes": 100, "task_episodes": 100}

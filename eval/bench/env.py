@@ -25,10 +25,10 @@ TARGET_SINGLE_SPS = 5000.0
 TARGET_VECTOR_N = 64
 TARGET_VECTOR_SPS = 50000.0
 #: [-] a native vector step at most this many times the physics step alone, same N
-#: (issue 18: resets, maps and the task's Python within a fifth of the physics)
+#: (resets, maps and the task's Python within a fifth of the physics; docs/performance.md)
 TARGET_VECTOR_OVER_PHYSICS = 1.2
 #: [-] the single env's steps per second at least this fraction of Pendulum-v1's, both
-#: through gymnasium.make in the same run (issue 18; it was 0.071-0.087 before it)
+#: through gymnasium.make in the same run (docs/performance.md, "Env")
 TARGET_SINGLE_OVER_PENDULUM = 0.09
 ENV_FULL = {"steps": 2000, "repeats": 5}
 ENV_QUICK = {"steps": 20, "repeats": 1}

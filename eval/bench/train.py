@@ -3,7 +3,8 @@ hyperparameters on both envs, beside SB3's default PPO on ``Pendulum-v1``, in on
 
 The measuring is :func:`train.bench.measure_all`'s (warm-up rollout untimed, whole
 rollouts timed, threads as ``train.ppo`` sets them); this adds the options, the other
-processes' load and the target of issue 8 item 7.
+processes' load and the target (:data:`TARGET_TRAIN_SPS` on :data:`TARGET_ENV`;
+docs/performance.md, "Training").
 """
 
 from __future__ import annotations

@@ -2,8 +2,8 @@
 
 Numba keys a cached function's freshness on its own source file only: a change in a
 function it calls from another file, or in a module-level constant it reads from one,
-leaves the old machine code in use (numba's documented cache limitation, numba issue
-#1833). The kernels live in many modules (``physics.rhs`` calls ``physics.stations``,
+leaves the old machine code in use (numba's documented cache limitation,
+https://github.com/numba/numba/issues/1833). The kernels live in many modules (``physics.rhs`` calls ``physics.stations``,
 ``physics.batch`` calls ``physics.rhs``, all read ``physics.layout``; ``course`` calls
 ``course_pieces``; the task's rule kernels read ``physics.layout``), so each kernel's
 stamp here is the hash of every module of the package and its subpackages instead: any

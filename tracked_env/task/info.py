@@ -1,7 +1,7 @@
 """The ``info`` of every vehicle, as arrays over the batch (SI units, radians), or as one
 vehicle's dict.
 
-Names and shapes as DESIGN.md section 3 lists them, and with the gear controls the
+Names and shapes as docs/environments.md, "info", lists them, and with the gear controls the
 engaged ``gear`` (1..7), ``steer`` (+1 left, 0, -1 right) and ``throttle`` (fraction of
 the gear's top speed), as the observation has them. :func:`info_blocks` computes the
 entries once: the float ones, scalars and (k,) arrays, as one block that a kernel
@@ -45,7 +45,8 @@ VECTORS = (
     ("station_forces", True, L.STATION_FORCES),
     ("friction_under_tracks", True, L.TRACK_MU),
 )
-#: The entries' order in ``info`` (DESIGN.md's); the gear controls come before the reward terms.
+#: The entries' order in ``info`` (docs/environments.md's); the gear controls come before the
+#: reward terms.
 ORDER = (
     "x", "y", "z", "yaw", "roll", "pitch", "u", "v", "yaw_rate", "speed", "side_slip",
     "lat_accel", "track_speed", "track_slip", "station_forces", "friction_under_tracks",
