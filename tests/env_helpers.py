@@ -16,7 +16,7 @@ LANE_CHANGE_ID = "CVRT-LaneChange-v0"
 #: every registered id
 ALL_ENV_IDS = (TRACKS_ID, GEAR_ID, COURSE_ID, LANE_CHANGE_ID)
 
-#: The ``info`` keys the spec (issue 3 item 6, DESIGN.md section 3) names, with the
+#: The ``info`` keys docs/environments.md ("info") names, with the
 #: shape of each value; the reward terms (``reward_*``) come on top.
 INFO_SHAPES = {
     "x": (),
@@ -46,7 +46,7 @@ INFO_SHAPES = {
     "is_success": None,  # bool
     "cost": (),
 }
-#: The gear env's ``info`` adds its controls (newcomer issue item 9), with their types.
+#: The gear env's ``info`` adds its controls (docs/environments.md, "info"), with their types.
 GEAR_INFO = {"gear": int, "steer": int, "throttle": float}
 
 

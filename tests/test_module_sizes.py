@@ -10,7 +10,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("tracked_env", "agents", "train", "eval")
-#: [lines] issue 18's bound ("about 400"), with a tenth's tolerance for a docstring.
+#: [lines] about 400, with a tenth's tolerance for a docstring (docs/layout.md).
 MAX_LINES = 440
 
 

@@ -1,4 +1,4 @@
-"""The SB3 adapter's edges (issue 8 item 8): its metadata (frame rate and render modes,
+"""The SB3 adapter's edges (docs/environments.md): its metadata (frame rate and render modes,
 so ``VecVideoRecorder`` writes the env's own pace) and ``make_vec_env`` taking SB3's
 argument names with SB3's meaning, refusing those the native batch has no use for."""
 

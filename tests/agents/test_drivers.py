@@ -67,7 +67,7 @@ def test_classical_drivers_finish_an_easy_course_every_time(spec, env_id):
     assert r["mean_speed"] > 0.85 * EASY["target_speed"]  # at the pace, not crawling
 
 
-#: the steering systems issue's easy course: the S-bend, dry, a gentle pace
+#: an easy course for the steering systems: the S-bend, dry, a gentle pace
 EASY_S_BEND = {
     "course": "s_bend",
     "action_mode": "gear",

@@ -1,8 +1,8 @@
 """Recorded corner-env trajectories: the proof that a change leaves
 ``CVRT-Corner-v0`` and ``CVRT-CornerGear-v0`` episodes unchanged to the bit.
 
-``python -m tests.envs.corner_trajectories`` records them (it was run on main before
-the courses-as-data change, issue 14) into ``tests/data/corner_trajectories.npz``;
+``python -m tests.envs.corner_trajectories`` records them (it was run before the
+courses-as-data change of docs/courses.md) into ``tests/data/corner_trajectories.npz``;
 ``tests/envs/test_corner_unchanged.py`` replays the same episodes and compares every
 observation, reward and state entry bit for bit.
 

@@ -1,4 +1,4 @@
-"""Bad input raises ``ValueError`` naming the problem (issue 3 item 7): constructor
+"""Bad input raises ``ValueError`` naming the problem (docs/settings.md): constructor
 kwargs, reset options, and actions in the single and the vector envs. Out-of-range
 Box actions are clipped; out-of-range discrete indices raise."""
 

@@ -1,4 +1,4 @@
-"""Gymnasium's and SB3's env checkers on both ids (issue 3 item 11).
+"""Gymnasium's and SB3's env checkers on both ids (docs/environments.md).
 
 The observation space is ``Box(-inf, inf)`` by design (the quantities have no hard
 bounds); the checkers' two warnings about infinite bounds are the only ones allowed.

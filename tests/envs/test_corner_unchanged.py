@@ -1,9 +1,9 @@
 """The corner envs' episodes are unchanged to the bit by the courses-as-data change
-(issue 14): every case of :mod:`tests.envs.corner_trajectories`, recorded on main before
+(docs/courses.md): every case of :mod:`tests.envs.corner_trajectories`, recorded before
 it, is replayed and compared entry by entry (observations, rewards, terminations and
 the recorded state entries), with ``array_equal``: no tolerance.
 
-One deliberate change since the recording (newcomer issue item 10): the clock counts
+One deliberate change since the recording (tests/physics/test_clock.py): the clock counts
 steps, so ``sim_time`` is step x ``control_dt`` where it was a running sum of
 ``control_dt`` (7.19999999999999 after 72 steps, now 7.2). :func:`assert_same_episode`
 checks ``sim_time`` against the step count instead, and lets the reward differ only

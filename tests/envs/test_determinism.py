@@ -1,6 +1,6 @@
-"""Seeding (issue 3 items 1 and 7): all randomness comes from the env's ``np_random``,
-so a seed reproduces a run, resets without a seed included; options override the
-sampled episode conditions."""
+"""Seeding (docs/environments.md, "The corner task"): all randomness comes from the
+env's ``np_random``, so a seed reproduces a run, resets without a seed included;
+options override the sampled episode conditions."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Registration (issue 3 item 8): ``import tracked_env`` registers both ids with a
+"""Registration (docs/environments.md): ``import tracked_env`` registers both ids with a
 ``max_episode_steps`` and a ``vector_entry_point``; registering again is harmless;
 ``"tracked_env:CVRT-Corner-v0"`` works without the import; SB3 is not imported."""
 

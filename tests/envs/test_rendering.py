@@ -1,4 +1,4 @@
-"""Rendering (issue 3 item 10): headless ``rgb_array`` frames, ``human`` through
+"""Rendering (docs/environments.md, "Rendering"): headless ``rgb_array`` frames, ``human`` through
 Gymnasium's standard route (HumanRendering over rgb_array). conftest.py sets
 ``SDL_VIDEODRIVER=dummy`` before pygame can be imported: no window opens."""
 
@@ -198,7 +198,7 @@ def test_record_video_writes_an_mp4_at_the_env_pace(tmp_path):
     clip.close()
 
 
-# ---------------------------------------------------------------- newcomer issue item 16
+# ---------------------------------------------------------------- road edge, grid, legend, font
 
 
 def _pixel_world(env, size=600, scale=10.0):

@@ -1,5 +1,5 @@
-"""Action and observation spaces, the observation table, and ``info`` (issue 3 items
-2, 3, 4 and 6; DESIGN.md section 3)."""
+"""Action and observation spaces, the observation table, and ``info`` (docs/actions.md,
+docs/observation.md, docs/environments.md's "info")."""
 
 from __future__ import annotations
 
@@ -289,7 +289,7 @@ def _page_table(text: str, name: str) -> str:
     [("tracks", TRACKS_ID, {}), ("gear", GEAR_ID, {"observe_friction": True})],
 )
 def test_the_observation_page_documents_the_observation_table(name, env_id, kwargs):
-    """Issue 3 item 3: the observation table is in the env docstring *and* the docs;
+    """The observation table is in the env docstring *and* the docs;
     the page's tables are the generated ones, row for row, and name the env's entries."""
     table = _page_table(OBSERVATION_PAGE.read_text(), name)
     assert table == observation_markdown(name, **kwargs).strip(), (

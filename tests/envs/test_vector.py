@@ -1,4 +1,5 @@
-"""The native vector env and the SB3 adapter equal N single envs (issue 3 item 9).
+"""The native vector env and the SB3 adapter equal N single envs (docs/environments.md,
+"Vectorisation and Stable-Baselines3").
 
 The physics is one batched kernel (serial below 4 vehicles, ``prange`` from 4), so
 each vehicle's numbers must be those of a single env: compared to rtol 1e-12 over

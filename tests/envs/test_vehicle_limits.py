@@ -1,4 +1,5 @@
-"""The vehicle's real limits seen through the env (issue 7): no rollover artefacts.
+"""The vehicle's real limits seen through the env (docs/physics.md, "Beyond the paper"): no
+rollover artefacts.
 
 Before the limits (the physics core's note), in ``CVRT-Corner-v0`` a constant
 full-throttle policy ended 15 of 40 episodes in "rollover", full reverse 9 of 40 and

@@ -9,7 +9,7 @@ from eval.braking import main
 
 def test_braking_figure_before_and_after(tmp_path, capsys):
     """Writes braking.png and braking.json; the paper's model pitches over braking from
-    12 m/s on mu 0.84 (the issue's measurement), the limited vehicle stops with less
+    12 m/s on mu 0.84 (docs/physics.md's measurement), the limited vehicle stops with less
     than 12 deg of pitch and its belts never slow faster than the 0.5 g brakes."""
     assert main(["--out", str(tmp_path)]) == 0
     assert (tmp_path / "braking.png").stat().st_size > 10_000

@@ -63,7 +63,7 @@ def test_dv_against_table_1(gear, dv):
 
 def test_demand_by_hand():
     """V dV / B / g with B = 1.7 m: third 3.61 x 1.852 / 1.7 / 9.81 = 0.401 g, fourth
-    0.562, fifth 1.102, sixth 1.675, seventh 2.423 (the issue's 0.40 ... 2.4 g)."""
+    0.562, fifth 1.102, sixth 1.675, seventh 2.423 (docs/handling.md's table: 0.40 ... 2.42 g)."""
     rows = {r["gear"]: r for r in arithmetic([], 0.84)}
     want = {3: 0.401, 4: 0.562, 5: 1.102, 6: 1.675, 7: 2.423}
     for g, d in want.items():

@@ -1,4 +1,4 @@
-"""eval.loc's pictures (newcomer issue item 16): ``loss_paths.png`` has axis labels
+"""eval.loc's pictures (docs/eval-loc.md, "Output"): ``loss_paths.png`` has axis labels
 and a legend of its lines and loss markers."""
 
 from __future__ import annotations

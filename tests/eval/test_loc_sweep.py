@@ -91,7 +91,7 @@ def test_small_sweep_writes_consistent_files(reference):
         "mean_speed",
         "peak_side_slip_deg",
         "peak_roll_deg",
-    ):  # the list
+    ):  # the columns docs/eval-loc.md lists
         assert col in rows[0], col
     assert len(rows) == 2 * 4
     assert {r["driver"] for r in rows} == {"path", "random"}

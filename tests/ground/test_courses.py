@@ -1,4 +1,4 @@
-"""Courses as data (issue 14): golden projection points of each piece type and of both
+"""Courses as data (docs/courses.md): golden projection points of each piece type and of both
 lane change layouts, derived by hand (or by quadrature where the piece is a Fresnel
 integral); the footprint's cone strikes by hand; the envs on courses and lane changes;
 bad input.

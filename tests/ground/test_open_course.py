@@ -1,4 +1,4 @@
-"""The open course reproduces the paper's steer step through the env (issue 3 item 11).
+"""The open course reproduces the paper's steer step through the env (docs/validation.md).
 
 [P] Figs 7-9: third gear at its maximum speed 3.61 m/s, steer engaged, on mu 0.84:
 "constant radius of about 6.0 m ... side slip about -4 deg ... roll almost -2 deg".

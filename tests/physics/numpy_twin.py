@@ -1,6 +1,6 @@
 """A slow, obvious NumPy twin of the CVR(T) equations of motion, for tests only.
 
-Written from the paper's equations (1)-(6) as ``../shared/DESIGN.md`` section 2 writes
+Written from the paper's equations (1)-(6) as docs/physics.md ("The model") writes
 them out, the state layout of :mod:`tracked_env.physics.layout` and the contracts in
 the docstrings of :func:`tracked_env.physics.rhs.rhs` and ``geometry``; not from the
 kernel's arithmetic. Where the kernel expands products by hand, this file uses

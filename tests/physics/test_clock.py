@@ -1,4 +1,4 @@
-"""The batch's clock (newcomer issue item 10): it counts control steps and reads
+"""The batch's clock (docs/environments.md, "info"): it counts control steps and reads
 step x ``control_dt`` as the double nearest the exact decimal time, with no running
 sum's drift (72 sums of 0.1 give 7.19999999999999) and no float product's noise
 (3 x 0.1 gives 0.30000000000000004)."""

@@ -101,7 +101,7 @@ def equilibria():
 
 
 def test_paper_model_folds_near_056_g(equilibria):
-    """The issue's measurement, reproduced: the paper's model has no pitch equilibrium
+    """docs/physics.md's measurement, reproduced: the paper's model has no pitch equilibrium
     beyond about 0.558 g, at about 10 deg. On the 0.02 g grid the last equilibrium is
     at 0.54 or 0.56 g; below the lift-off (~0.46 g) pitch is linear, 1.33 deg per 0.1 g
     (= m h 0.1 g / 303 kN m/rad, above), to 3%."""
@@ -115,8 +115,8 @@ def test_paper_model_folds_near_056_g(equilibria):
 def test_equilibrium_exists_to_1g_with_run_contacts(equilibria):
     """With the run contacts there is an equilibrium at every step to at least 1.0 g
     (the hull rests on its front run: the fold moves to ~1.1 g, where it would tip
-    about the contacts themselves), at 9-13 deg near 0.9 g (issue acceptance; measured
-    9.6 deg)."""
+    about the contacts themselves), at 9-13 deg near 0.9 g (the acceptance bound;
+    measured 9.6 deg)."""
     a, eqs = equilibria["limits"]
     assert all(e is not None for x, e in zip(a, eqs, strict=True) if x <= 1.0)
     e09 = eqs[list(a).index(0.9)]
@@ -132,8 +132,9 @@ MUS = (0.65, 0.84, 0.9)
 
 
 def run_commands(params, duration=12.0, dt=0.05, substep=None):
-    """Every (v0, belt command, mu) of the issue held for ``duration`` [s] in one batch;
-    returns the cases, peak |pitch| [rad], worst status, and the states (steps, n, NX)."""
+    """Every (v0, belt command, mu) of docs/physics.md's grid held for ``duration`` [s] in
+    one batch; returns the cases, peak |pitch| [rad], worst status, and the states
+    (steps, n, NX)."""
     if substep is not None:
         params = params._replace(solver=params.solver._replace(substep=substep))
     cases = list(itertools.product(V0S, COMMANDS, MUS))
@@ -159,7 +160,7 @@ def command_runs():
 
 def test_no_pitch_over_on_command(command_runs):
     """From v0 in {0, 2, 8, 12, 15} m/s, belts commanded to {0, -8, +15} m/s, on mu
-    {0.65, 0.84, 0.9}, 12 s: status OK and |pitch| <= 12 deg (issue acceptance).
+    {0.65, 0.84, 0.9}, 12 s: status OK and |pitch| <= 12 deg (the acceptance bound).
     Expected: braking is held to a_b = 0.5 g, whose steady pitch is 7.4 deg (the
     equilibrium above); the step onset overshoots, and the front run (meeting the
     ground at ~7.5 deg) stops it near 9.5 deg; driving is held to a_t = 0.3 g, about 4
@@ -171,15 +172,15 @@ def test_no_pitch_over_on_command(command_runs):
 
 
 def test_paper_model_pitches_over_on_the_same_commands():
-    """Guard: the paper's model does tip over in this grid (braking from 12 m/s, the
-    issue's measurement), so the test above checks the limits, not an easy grid."""
+    """Guard: the paper's model does tip over in this grid (braking from 12 m/s, as
+    docs/physics.md measures it), so the test above checks the limits, not an easy grid."""
     _, peak, status, _ = run_commands(paper_model(), duration=3.0)
     assert np.any(status == L.STATUS_PITCH_CHART) and peak.max() > 30 * DEG
 
 
 def test_ice_to_dry_while_braking():
     """Braking (belts commanded to 0) from 15 m/s on ice (mu 0.17) onto dry ground (mu
-    0.9) at x = 5, 20 or 40 m: |pitch| <= 20 deg, status OK (issue acceptance). On ice
+    0.9) at x = 5, 20 or 40 m: |pitch| <= 20 deg, status OK (the acceptance bound). On ice
     the belts slow at a_b while the hull slides at 0.17 g, so it reaches the dry ground
     with the tracks sliding metres per second slower than the hull, and there it
     decelerates at mu g = 0.9 g, inside the run contacts' equilibria (9.6 deg steady)."""
@@ -254,7 +255,7 @@ def test_standing_start_to_48_kmh_takes_the_power_limit():
 
 def test_top_speed():
     """Full throttle (command 25 m/s) for 40 s on level dry ground: the top speed is the
-    seventh gear's 21.66 m/s ([P] Table 1, 78 km/h, below the issue's about 80 km/h):
+    seventh gear's 21.66 m/s ([P] Table 1, 78 km/h, below the public figure of about 80 km/h):
     within 5% of it and not above it (the mean command is clipped to V_max; with no
     rolling resistance in the model nothing else limits it). From the power limit,
     reaching 95% takes about m (0.95 V_max)^2 / (2 eta P) + 0.78 = 16.6 s."""
@@ -272,7 +273,7 @@ def test_top_speed():
 def test_peak_pitch_converged_in_the_substep(command_runs):
     """Halving the 0.01 s substep moves the peak pitch of every manoeuvre above that
     pitches the hull more than 5 deg (the braking and standing-start cases, which the
-    limits are for) by less than 3% (issue acceptance): the stiffest new term, the run
+    limits are for) by less than 3% (the acceptance bound): the stiffest new term, the run
     contact pair, bounces half the hull at about sqrt(2 k_r / (m/2)) = 22 rad/s, a
     period of 28 substeps. The gentler ones (power-limited driving at speed, 2-3 deg) move
     by at most 0.15 deg (measured 0.10 deg, 4.5% of 2.3 deg: their peak is a slip

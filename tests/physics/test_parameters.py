@@ -1,7 +1,7 @@
 """Parameters against the paper's Tables 1 and 2, derived layout, and input validation.
 
-[P] = Purdy, "Development of a six degree of freedom tracked vehicle model"
-(``../shared/reference``); the expected values below are typed from its tables.
+[P] = D. J. Purdy, "Development of a six degree of freedom tracked vehicle model",
+Cranfield University; the expected values below are typed from its tables.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The action-to-command mapping (tracked_env.task.actions): the tracks' clip and scale, the
 gear's controlled differential (moved here from the physics parameters), and the
-variable steer's law (the steering systems issue, item 1)."""
+variable steer's law (docs/actions.md, "Steering systems")."""
 
 from __future__ import annotations
 

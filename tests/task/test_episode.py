@@ -1,5 +1,5 @@
-"""Episodes: loss of control (issue 3 item 5), success, the time limit, progress,
-and friction scenarios as the tracks feel them (items 1 and 4)."""
+"""Episodes: loss of control, success, the time limit, progress, and friction
+scenarios as the tracks feel them (docs/environments.md, "Episode end" and "The corner task")."""
 
 from __future__ import annotations
 
@@ -351,9 +351,10 @@ def test_pitch_over_under_violent_braking_is_a_rollover_not_numerical():
 
 def test_no_success_after_a_loss_of_control():
     """With terminate_on_loss_of_control=False an episode that lost control and then
-    reached the end terminates there without success (the issue: success is reaching
-    the end *without* loss of control). A short straight course: a spin of the hull on
-    low friction first (a spin-out), then full speed ahead to the finish."""
+    reached the end terminates there without success (success is reaching the end
+    *without* loss of control: docs/environments.md, "Episode end"). A short straight
+    course: a spin of the hull on low friction first (a spin-out), then full speed ahead
+    to the finish."""
     env = gym.make(
         TRACKS_ID,
         friction=0.3,

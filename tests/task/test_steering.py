@@ -1,4 +1,4 @@
-"""The gear controls' steering systems (the steering systems issue, item 1) as the env
+"""The gear controls' steering systems (docs/actions.md, "Steering systems") as the env
 gives them: the fixed steer unchanged seed for seed, a 3-level variable steer the fixed
 steer to the bit, the observation's steer fraction, and bad settings refused.
 

@@ -3,17 +3,17 @@
 Numba keys a cached function's freshness on its own source file only: a change in a
 function it calls from another file, or in a module-level constant it reads from one,
 leaves the old machine code in use (numba's documented cache limitation,
-https://github.com/numba/numba/issues/1833). The kernels live in many modules (``physics.rhs`` calls ``physics.stations``,
-``physics.batch`` calls ``physics.rhs``, all read ``physics.layout``; ``course`` calls
-``course_pieces``; the task's rule kernels read ``physics.layout``), so each kernel's
-stamp here is the hash of every module of the package and its subpackages instead: any
-edit to ``tracked_env`` recompiles all of its kernels (about 50 s on 2 cores), never
-leaving stale machine code. The cache's place is numba's usual one (beside
-the sources, or numba's fallbacks); only the stamp differs.
+https://github.com/numba/numba/issues/1833). The kernels live in many modules
+(``physics.rhs`` calls ``physics.stations``, ``physics.batch`` calls ``physics.rhs``,
+all read ``physics.layout``; the ``ground`` kernels call one another; the task's rule
+kernels read ``physics.layout``), so each kernel's stamp here is the hash of every
+module of the package and its subpackages instead: any edit to ``tracked_env``
+recompiles all of its kernels (about 50 s on 2 cores), never leaving stale machine
+code. The cache's place is numba's usual one (beside the sources, or numba's
+fallbacks); only the stamp differs.
 
 Imported first by ``tracked_env/__init__.py`` (before any kernel is defined), which
-installs :class:`PackageStampLocator` at the head of numba's locator list.
-"""
+installs :class:`PackageStampLocator` at the head of numba's locator list."""
 
 from __future__ import annotations
 
