@@ -80,7 +80,7 @@ def test_loss_of_control_kinds_and_thresholds():
 # ---------------------------------------------------------------- course tracking
 
 
-def test_track_course_on_the_straight_the_arc_and_open_ground():
+def test_locate_on_course_on_the_straight_the_arc_and_open_ground():
     """A 20 m approach, 10 m radius left corner of 90 deg, 25 m exit. Vehicle 0 on the
     approach (x 12, y 0.5, yaw 0.1); vehicle 1 on the arc at 45 deg turned, 1 m
     outside (radius 11); vehicle 2 on the exit, 2 m right of it."""
