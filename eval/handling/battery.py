@@ -10,7 +10,7 @@ from tracked_env.physics import VehicleParams, gear_table
 from tracked_env.task.actions import gear_arrays
 
 from . import manoeuvres as M
-from . import tracker
+from . import path_following
 from . import verdicts as V
 from .measures import track_width
 from .runs import Setup
@@ -55,7 +55,7 @@ def run_setup(setup: Setup) -> dict:
     """Every manoeuvre for one steering system on one friction."""
     circles = M.steady_circles(setup)
     steps, step_h = M.steer_step(setup)
-    slalom, slalom_h = tracker.slalom(setup)
+    slalom, slalom_h = path_following.slalom(setup)
     return {
         "steering": setup.label,
         "steer_authority": setup.steer_kwargs.get("steer_authority", 1.0),
@@ -66,7 +66,7 @@ def run_setup(setup: Setup) -> dict:
         "steer_step": steps,
         "braking_in_turn": M.braking_in_turn(setup),
         "slalom": slalom,
-        "corner": tracker.corner_runs(setup, M.tightest_held_turns(circles)),
+        "corner": path_following.corner_runs(setup, M.tightest_held_turns(circles)),
         "pivot": M.pivot(setup),
         "_histories": {"steer_step": step_h, "slalom": slalom_h},
     }

@@ -15,7 +15,7 @@ from tracked_env.physics import (
     settled_state,
 )
 from tracked_env.physics import layout as L
-from tracked_env.physics.manoeuvres import ManoeuvreResult, Mode, SteerStep, linear_modes
+from tracked_env.physics.open_loop import ManoeuvreResult, Mode, SteerStep, linear_modes
 
 from ..gears import gear
 from . import analysis as A

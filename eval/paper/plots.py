@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from tracked_env.physics.manoeuvres import ManoeuvreResult
+from tracked_env.physics.open_loop import ManoeuvreResult
 
 from ..gears import gear
 from .experiments import FIG7_9_GEAR, FIG10_GEAR, SLOPE_FIT_MAX_G, STEER_ON

@@ -10,7 +10,7 @@ import numpy as np
 from tracked_env.config import EventConfig
 from tracked_env.physics import VehicleParams
 from tracked_env.physics import layout as L
-from tracked_env.physics.manoeuvres import ManoeuvreResult, SteerStep, steer_step
+from tracked_env.physics.open_loop import ManoeuvreResult, SteerStep, steer_step
 from tracked_env.task.loss_of_control import loss_of_control
 
 STEER_ON = 1.0  # [s] steer engaged after one second of straight running
@@ -27,7 +27,7 @@ class Run(NamedTuple):
 def steer_steps(
     cases: Sequence[SteerStep], duration: float, sample_dt: float, params: VehicleParams
 ) -> Run:
-    """Every case in one batch (:func:`~tracked_env.physics.manoeuvres.steer_step`):
+    """Every case in one batch (:func:`~tracked_env.physics.open_loop.steer_step`):
     straight at its speed until :data:`STEER_ON` [s], then on its gear's
     controlled-differential steer; sampled every ``sample_dt`` [s]. Each sample is
     judged by the env's rule (on open ground: no road departure)."""

@@ -7,7 +7,7 @@ import numpy as np
 
 from eval.paper.runs import STEER_ON, steer_steps
 from tracked_env.physics import VehicleParams
-from tracked_env.physics.manoeuvres import SteerStep, steer_step
+from tracked_env.physics.open_loop import SteerStep, steer_step
 
 
 def test_histories_are_the_recorded_states_and_outputs():

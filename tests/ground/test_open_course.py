@@ -4,7 +4,7 @@
 "constant radius of about 6.0 m ... side slip about -4 deg ... roll almost -2 deg".
 Through ``CVRT-CornerGear-v0`` that is gear index 2, steer left (0), full throttle
 (K-1), from a settled start at 3.61 m/s in third gear. After 40 s the turn is steady,
-so the env must give what :func:`tracked_env.physics.manoeuvres.steer_step` gives
+so the env must give what :func:`tracked_env.physics.open_loop.steer_step` gives
 (which engages the steer after 1 s straight: the steady turn is the same) to ~1%,
 and therefore the paper's numbers within the physics tests' tolerances
 (tests/physics/test_paper.py: radius 10%, side slip +-1 deg, roll +-0.5 deg).
@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from tests.env_helpers import GEAR_ID
-from tracked_env.physics.manoeuvres import SteerStep, steer_step
+from tracked_env.physics.open_loop import SteerStep, steer_step
 
 SPEED = 3.61  # [m/s] third gear's maximum, [P] Table 1
 DURATION = 40.0  # [s]

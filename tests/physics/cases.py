@@ -12,7 +12,7 @@ import dataclasses
 import numpy as np
 
 from tracked_env.physics import VehicleParams
-from tracked_env.physics.manoeuvres import ManoeuvreResult, SteerStep, steer_step
+from tracked_env.physics.open_loop import ManoeuvreResult, SteerStep, steer_step
 
 PAPER_SPEED = 3.61  # [m/s] third gear maximum, [P] Table 1
 PAPER_MUS = (0.84, 0.17)  # [P] Sec. 4.1

@@ -23,7 +23,7 @@ from tracked_env.physics import (
     settled_state,
 )
 from tracked_env.physics import layout as L
-from tracked_env.physics.manoeuvres import SteerStep, steer_step
+from tracked_env.physics.open_loop import SteerStep, steer_step
 from tracked_env.physics.simulator import derivative
 from tracked_env.task.actions import differential_speeds
 

@@ -27,7 +27,7 @@ from tracked_env.physics import (
     settled_state,
 )
 from tracked_env.physics import layout as L
-from tracked_env.physics.manoeuvres import SteerStep, pitch_equilibrium_curve, steer_step
+from tracked_env.physics.open_loop import SteerStep, pitch_equilibrium_curve, steer_step
 
 from .cases import PAPER_MUS, PAPER_SPEED, STEER_ON, run_paper_cases
 

@@ -42,7 +42,7 @@ from tracked_env.physics import (
     settled_state,
 )
 from tracked_env.physics import layout as L
-from tracked_env.physics.manoeuvres import linear_modes
+from tracked_env.physics.open_loop import linear_modes
 
 M, IX, IY, G, H = 7938.0, 2230.0, 10970.0, 9.81, 0.9
 K, C_END, C_MID, B = 70.5e3, 7.0e3, 0.3e3, 1.7

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tracked_env.physics.manoeuvres import SteerStep, steer_step
+from tracked_env.physics.open_loop import SteerStep, steer_step
 
 from .cases import DURATION, validation_numbers
 

@@ -1,4 +1,4 @@
-"""The manoeuvres steered along a path by a look-ahead tracker (:func:`_track`), which
+"""The manoeuvres steered along a path by a look-ahead path follower (:func:`_follow_path`), which
 the fixed steer rounds to full or none and a variable steer to its nearest level: a
 slalom on open ground (US Army TOP 02-2-002A) and claim (b)'s corner (on the default
 road), approached in a gear and in a lower one. Run through the gear controls
@@ -38,7 +38,7 @@ def slalom(
 ) -> tuple[list[dict], Histories]:
     """A slalom on open ground: cones every ``spacing`` [m] along the start heading x,
     passed on alternate sides along y = A sin(pi x / spacing) (A =
-    :data:`SLALOM_AMPLITUDE`), steered by the look-ahead tracker (:func:`_track`), which
+    :data:`SLALOM_AMPLITUDE`), steered by the look-ahead path follower (:func:`_follow_path`), which
     the fixed steer rounds to full or none and a variable steer to its nearest level.
     Peak lateral acceleration [g], side slip and roll [deg], RMS path error [m]."""
     n = len(gears)
@@ -53,7 +53,7 @@ def slalom(
         y_ref, slope = SLALOM_AMPLITUDE * np.sin(w * x), SLALOM_AMPLITUDE * w * np.cos(w * x)
         k_ref = -SLALOM_AMPLITUDE * w**2 * np.sin(w * x) / (1 + slope**2) ** 1.5
         e = info["y"] - y_ref  # left of the path
-        return gear, _track(info, e, info["yaw"] - np.arctan(slope), k_ref) / full_k, fraction
+        return gear, _follow_path(info, e, info["yaw"] - np.arctan(slope), k_ref) / full_k, fraction
 
     h = b.run(opts, policy, duration)
     b.close()
@@ -84,8 +84,8 @@ def _full_curvature(b: Batch, gear: np.ndarray) -> np.ndarray:
     return b.cfg.steer_authority * 2 * (n - 1) / ((n + 1) * track_width())
 
 
-def _track(info: dict, e: np.ndarray, psi: np.ndarray, k_ref: np.ndarray) -> np.ndarray:
-    """[1/m] the look-ahead tracker's curvature: the path's own ``k_ref`` plus the one
+def _follow_path(info: dict, e: np.ndarray, psi: np.ndarray, k_ref: np.ndarray) -> np.ndarray:
+    """[1/m] the look-ahead path follower's curvature: the path's own ``k_ref`` plus the one
     that closes the lateral error ``e`` (left of the path) [m] and heading error
     ``psi`` [rad] over :data:`PREVIEW_S` of travel."""
     look = np.maximum(info["speed"], 1.0) * PREVIEW_S
@@ -97,7 +97,7 @@ def corner_runs(setup: Setup, held: dict[int, dict]) -> list[dict]:
     """Claim (b)'s runs: for each gear g that holds a full-steer turn of radius R_g at
     its top speed, and has a lower gear that holds a tighter one than
     ``CORNER_TIGHTER`` R_g, a left quarter corner of radius ``CORNER_TIGHTER`` R_g
-    (on the default road) approached at g's top speed, driven by a look-ahead tracker
+    (on the default road) approached at g's top speed, driven by a look-ahead path follower
     (:func:`_corner_steer`) either staying in g or shifted down to that lower gear at
     the start of the approach. Per run: road departure, peak outward error [m]."""
     b0 = Batch(setup, 1, course="corner")
@@ -158,10 +158,10 @@ def corner_runs(setup: Setup, held: dict[int, dict]) -> list[dict]:
 
 
 def _corner_steer(info: dict, radius: np.ndarray) -> np.ndarray:
-    """[1/m] the corner driver's curvature (:func:`_track` on the quarter corner)."""
+    """[1/m] the corner driver's curvature (:func:`_follow_path` on the quarter corner)."""
     s = info["progress"]
     heading = np.clip((s - CORNER_APPROACH) / radius, 0.0, CORNER_ANGLE)
     on_arc = (s > CORNER_APPROACH) & (s < CORNER_APPROACH + radius * CORNER_ANGLE)
-    return _track(
+    return _follow_path(
         info, info["lateral_error"], info["yaw"] - heading, np.where(on_arc, 1 / radius, 0.0)
     )
