@@ -27,7 +27,12 @@ def package_kernels() -> dict[str, Dispatcher]:
     """Every jitted function of the package, by ``module.name``."""
     found = {}
     for info in pkgutil.walk_packages(tracked_env.__path__, "tracked_env."):
-        module = importlib.import_module(info.name)
+        try:
+            module = importlib.import_module(info.name)
+        except ModuleNotFoundError as e:  # an optional extra (SB3) not installed
+            if e.name.split(".")[0] == "tracked_env":
+                raise
+            continue
         for name, obj in vars(module).items():
             if isinstance(obj, Dispatcher) and obj.py_func.__module__ == module.__name__:
                 found[f"{module.__name__}.{name}"] = obj
