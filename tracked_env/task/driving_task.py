@@ -27,8 +27,8 @@ from .info import InfoBlocks, info_blocks
 from .loss_of_control import loss_of_control
 from .observation import ObsPlan, observation_rows
 from .outcome import judge_step
-from .reward import RewardTerms, reward_terms
-from .state import EpisodeState, initial_state, objects, with_rows
+from .reward import reward_terms
+from .state import EpisodeState, episode_start, initial_state, objects, with_rows
 
 
 class DrivingTask:
@@ -87,24 +87,14 @@ class DrivingTask:
         self.batch.reset(idx, states)
         self.batch.refresh(idx)
         where = locate_on_course(start.courses, self.batch.states[idx], self.preview, self.open)
-        k = idx.size
-        fresh = EpisodeState(
-            courses=start.courses,
-            target_speed=start.target_speed,
-            progress=where.progress,
-            lateral_error=where.lateral_error,
-            heading_error=where.heading_error,
-            curvature=where.curvature,
-            gear=start.gear,
-            steer=np.zeros(k, dtype=self.steer_dtype),
-            throttle=start.throttle,
-            loss_of_control=np.full(k, None, dtype=object),
-            had_loss=np.zeros(k, dtype=bool),
-            cone_strike=np.zeros(k, dtype=bool),
-            had_strike=np.zeros(k, dtype=bool),
-            is_success=np.zeros(k, dtype=bool),
-            reward=RewardTerms.zeros(k),
-            friction=objects([d for _, d in maps]),
+        fresh = episode_start(
+            start.courses,
+            start.target_speed,
+            where,
+            start.gear,
+            start.throttle,
+            objects([d for _, d in maps]),
+            self.steer_dtype,
         )
         self.state = with_rows(self.state, idx, fresh)
         for j, i in enumerate(idx):
@@ -135,13 +125,8 @@ class DrivingTask:
             cfg,
             end.first_strike,
         )
-        self.state = EpisodeState(
-            courses=ep.courses,
-            target_speed=ep.target_speed,
-            progress=where.progress,
-            lateral_error=where.lateral_error,
-            heading_error=where.heading_error,
-            curvature=where.curvature,
+        self.state = ep._replace(
+            **where._asdict(),
             gear=ep.gear if cmd.gear is None else cmd.gear,
             steer=ep.steer if cmd.steer is None else cmd.steer,
             throttle=ep.throttle if cmd.throttle is None else cmd.throttle,
@@ -151,7 +136,6 @@ class DrivingTask:
             had_strike=end.had_strike,
             is_success=end.is_success,
             reward=terms,
-            friction=ep.friction,
         )
         return self.observe(), terms.total(), end.terminated
 

@@ -14,6 +14,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import ground as C
+from .course_position import CoursePosition
 from .reward import RewardTerms
 
 
@@ -44,23 +45,44 @@ def initial_state(
     """A placeholder state before the first reset (a 20 m, 90 deg left corner);
     ``steer_dtype``: int for the fixed steer's signs, float for a variable one's fraction."""
     course = C.make_course(20.0, 20.0, math.pi / 2, 1, 20.0, road_width)
+    where = CoursePosition(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, n_preview)))
+    return episode_start(
+        np.tile(course, (n, 1)),
+        np.ones(n),
+        where,
+        np.full(n, 3, dtype=np.int64),
+        np.zeros(n),
+        objects([{} for _ in range(n)]),
+        steer_dtype,
+    )
+
+
+def episode_start(
+    courses: np.ndarray,
+    target_speed: np.ndarray,
+    where: CoursePosition,
+    gear: np.ndarray,
+    throttle: np.ndarray,
+    friction: np.ndarray,
+    steer_dtype: type,
+) -> EpisodeState:
+    """The state of k new episodes at ``where`` on ``courses``: steer zero (of
+    ``steer_dtype``), nothing lost or struck yet, the reward terms zero."""
+    k = len(target_speed)
     return EpisodeState(
-        courses=np.tile(course, (n, 1)),
-        target_speed=np.ones(n),
-        progress=np.zeros(n),
-        lateral_error=np.zeros(n),
-        heading_error=np.zeros(n),
-        curvature=np.zeros((n, n_preview)),
-        gear=np.full(n, 3, dtype=np.int64),
-        steer=np.zeros(n, dtype=steer_dtype),
-        throttle=np.zeros(n),
-        loss_of_control=np.full(n, None, dtype=object),
-        had_loss=np.zeros(n, dtype=bool),
-        cone_strike=np.zeros(n, dtype=bool),
-        had_strike=np.zeros(n, dtype=bool),
-        is_success=np.zeros(n, dtype=bool),
-        reward=RewardTerms.zeros(n),
-        friction=objects([{} for _ in range(n)]),
+        courses=courses,
+        target_speed=target_speed,
+        **where._asdict(),
+        gear=gear,
+        steer=np.zeros(k, dtype=steer_dtype),
+        throttle=throttle,
+        loss_of_control=np.full(k, None, dtype=object),
+        had_loss=np.zeros(k, dtype=bool),
+        cone_strike=np.zeros(k, dtype=bool),
+        had_strike=np.zeros(k, dtype=bool),
+        is_success=np.zeros(k, dtype=bool),
+        reward=RewardTerms.zeros(k),
+        friction=friction,
     )
 
 
