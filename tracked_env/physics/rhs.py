@@ -111,7 +111,7 @@ def rhs_with_attitude(y, att, cmd, mu, params, geo, dy, aux, jsum, want_jac):
         for i in range(STATIONS_PER_SIDE):
             load, f_s, f_b = station_load(
                 xs_station[i], ys, c_station[s0 + i], susp.stiffness, params.bump_stop,
-                depth, zc, rot, vw[2], ww[0], ww[1], load,
+                depth, zc, rot, vw, ww, load,
             )  # fmt: skip
             aux[AUX_BUMP0 + s0 + i] = f_b
             aux[AUX_F0 + s0 + i] = f_s

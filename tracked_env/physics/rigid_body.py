@@ -92,11 +92,15 @@ def world_from_body(rot, bx, by, bz):
 def body_from_world(rot, wx, wy, wz):
     """The body-axes components of the world vector (wx, wy, wz): R^T w."""
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
-    return (
-        r00 * wx + r10 * wy + r20 * wz,
-        r01 * wx + r11 * wy + r21 * wz,
-        r02 * wx + r12 * wy + r22 * wz,
-    )
+    return world_from_body((r00, r10, r20, r01, r11, r21, r02, r12, r22), wx, wy, wz)
+
+
+@njit(cache=True, inline="always")
+def point_velocity(vx, vy, vz, wx, wy, wz, rx, ry, rz):
+    """The velocity v + w x r [m/s] of the hull point at ``(rx, ry, rz)`` [m] from the
+    CoM, for the CoM's velocity ``(vx, vy, vz)`` [m/s] and the angular velocity ``(wx,
+    wy, wz)`` [rad/s], all in one frame (scalars: a jitted helper taking scalars is free)."""
+    return vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx
 
 
 @njit(cache=True)

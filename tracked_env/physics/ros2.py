@@ -20,7 +20,7 @@ import math
 from numba import njit
 
 from .layout import JSUM_RUN, N_VELOCITY, R, U, Z
-from .rigid_body import rotation_matrix
+from .rigid_body import body_from_world, rotation_matrix
 
 #: ROS2 parameter gamma = 1 + 1/sqrt(2) (L-stable choice, Verwer et al. 1999).
 ROS2_GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
@@ -71,7 +71,8 @@ def assemble_matrix(jsum, y, att, params, geo, gh, amat, amaps):
     for i in range(6):
         for j in range(6):
             amat[i, j] = 0.0
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rotation_matrix(att)
+    rot = rotation_matrix(att)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = rot
     sps, cps = att.sps, att.cps
     m0 = (cps * r00 + sps * r10, cps * r01 + sps * r11, cps * r02 + sps * r12)
     m1 = (-sps * r00 + cps * r10, -sps * r01 + cps * r11, -sps * r02 + cps * r12)
@@ -83,13 +84,8 @@ def assemble_matrix(jsum, y, att, params, geo, gh, amat, amaps):
         wx = r01 * ys - r02 * geo.depth  # ground point of the link at x = 0, world
         wy = r11 * ys - r12 * geo.depth
         # its arm in body axes, b0 = R^T (wx, wy, cz), and db/dx = b1 = R^T (r00, r10, 0)
-        sliding_map(
-            m0, m1,
-            r00 * wx + r10 * wy + r20 * cz,
-            r01 * wx + r11 * wy + r21 * cz,
-            r02 * wx + r12 * wy + r22 * cz,
-            a0,
-        )  # fmt: skip
+        bx, by, bz = body_from_world(rot, wx, wy, cz)
+        sliding_map(m0, m1, bx, by, bz, a0)
         # A1 = M [0, -[b1]x]: sliding_map's rate block for b1, no velocity block
         sliding_map(m0, m1, r00 * r00 + r10 * r10, r01 * r00 + r11 * r10, r02 * r00 + r12 * r10, a1)
         for a in range(2):
@@ -120,13 +116,8 @@ def assemble_matrix(jsum, y, att, params, geo, gh, amat, amaps):
             xr, dr = geo.xs_run[k], geo.depth_run[k]
             wx = r00 * xr + r01 * ys - r02 * dr
             wy = r10 * xr + r11 * ys - r12 * dr
-            sliding_map(
-                m0, m1,
-                r00 * wx + r10 * wy + r20 * cz,
-                r01 * wx + r11 * wy + r21 * cz,
-                r02 * wx + r12 * wy + r22 * cz,
-                ar,
-            )  # fmt: skip
+            bx, by, bz = body_from_world(rot, wx, wy, cz)
+            sliding_map(m0, m1, bx, by, bz, ar)
             add_quadratic(
                 amat, ar, ar, jsum[side, e], jsum[side, e + 1], jsum[side, e + 2], 0.5 * c
             )

@@ -7,7 +7,7 @@ from __future__ import annotations
 from numba import njit
 
 from .coulomb import coulomb_friction, coulomb_jacobian
-from .rigid_body import HullLoads
+from .rigid_body import HullLoads, point_velocity
 
 
 @njit(cache=True)
@@ -41,11 +41,11 @@ def run_contact_load(xr, dr, ys, belt, zc, rot, vw, ww, sps, cps, mu, rc, eps2, 
     rx = r00 * xr + r01 * ys - r02 * dr
     ry = r10 * xr + r11 * ys - r12 * dr
     rz = r20 * xr + r21 * ys - r22 * dr
-    f_r = run_contact_force(-(zc + rz), -(vw2 + ww0 * ry - ww1 * rx), rc)
+    vz = point_velocity(vw0, vw1, vw2, ww0, ww1, ww2, rx, ry, rz)[2]
+    f_r = run_contact_force(-(zc + rz), -vz, rc)
     if f_r == 0.0:
         return load, 0.0, 0.0, 0.0, 0.0
-    vx = vw0 + ww1 * cz - ww2 * ry  # ground point (rx, ry, cz): v + w x r
-    vy = vw1 + ww2 * rx - ww0 * cz
+    vx, vy, _ = point_velocity(vw0, vw1, vw2, ww0, ww1, ww2, rx, ry, cz)  # the ground point
     us = vx * cps + vy * sps - belt  # eq. (2)
     vs = -vx * sps + vy * cps
     fx, fy, g, rho = coulomb_friction(us, vs, mu * f_r, eps2)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from .rigid_body import HullLoads
+from .rigid_body import HullLoads, point_velocity
 
 
 @njit(cache=True)
@@ -31,12 +31,12 @@ def bump_stop_force(comp, comp_rate, bs):
 
 
 @njit(cache=True)
-def station_load(xi, ys, damping, stiffness, bs, depth, zc, rot, vw2, ww0, ww1, load):
+def station_load(xi, ys, damping, stiffness, bs, depth, zc, rot, vw, ww, load):
     """Eq. (1) with the bump stop at the station at body (``xi``, ``ys``) [m] (damping
     [N s/m], spring ``stiffness`` [N/m], bump stop ``bs``), its unloaded contact point
     ``depth`` [m] below the CoM, for the CoM at height ``zc`` [m], attitude ``rot``
-    (:func:`.rigid_body.rotation`), world vertical velocity ``vw2`` [m/s] and world
-    roll and pitch rates ``ww0``, ``ww1`` [rad/s].
+    (:func:`.rigid_body.rotation`), world velocity ``vw`` [m/s] and world angular
+    velocity ``ww`` [rad/s].
 
     The compression is the depth of the unloaded contact point below the ground.
     Returns ``load`` (:class:`.rigid_body.HullLoads`) plus the station's force, vertical
@@ -47,7 +47,7 @@ def station_load(xi, ys, damping, stiffness, bs, depth, zc, rot, vw2, ww0, ww1, 
     ry = r10 * xi + r11 * ys - r12 * depth
     rz = r20 * xi + r21 * ys - r22 * depth
     comp = -(zc + rz)
-    comp_rate = -(vw2 + ww0 * ry - ww1 * rx)
+    comp_rate = -point_velocity(vw[0], vw[1], vw[2], ww[0], ww[1], ww[2], rx, ry, rz)[2]
     f_s = station_force(comp, comp_rate, stiffness, damping)
     f_b = bump_stop_force(comp, comp_rate, bs)
     f_s += f_b

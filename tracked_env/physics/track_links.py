@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from .rigid_body import HullLoads
+from .rigid_body import HullLoads, point_velocity
 
 
 @njit(cache=True)
@@ -27,11 +27,10 @@ def link_sliding_line(vw, ww, rot, cz, ax, ay, belt, sps, cps):
     ``ut0`` the heading-forward velocity of the track centre [m/s]. The paper's
     ``v_s = v_t + x_i r`` is ``dvs`` at a level hull.
     """
-    vw0, vw1, _ = vw
+    vw0, vw1, vw2 = vw
     ww0, ww1, ww2 = ww
     r00, r10 = rot[0], rot[3]
-    vx0 = vw0 + ww1 * cz - ww2 * ay
-    vy0 = vw1 + ww2 * ax - ww0 * cz
+    vx0, vy0, _ = point_velocity(vw0, vw1, vw2, ww0, ww1, ww2, ax, ay, cz)
     dvx = -ww2 * r10
     dvy = ww2 * r00
     ut0 = vx0 * cps + vy0 * sps  # heading-forward velocity of the track centre
