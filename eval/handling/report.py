@@ -18,15 +18,18 @@ def _loss(loss: dict | None) -> str:
     return f"{loss['kind']} {loss['t_s']:.1f} s" if loss else "-"
 
 
+def _line(cells) -> str:
+    return "| " + " | ".join(cells) + " |"
+
+
+def _table(columns: list[str], rows: list) -> list[str]:
+    """A markdown table's lines: the header of ``columns``, its rule, a line per row."""
+    return [_line(columns), "|" + "---|" * len(columns)] + [_line(row) for row in rows]
+
+
 def gear_table(r: dict) -> str:
     """The main table of one system on one friction."""
-    lines = [
-        f"**{r['steering']}, mu {r['friction']:g}**\n",
-        "| gear | V top (m/s) | dV = 2(n-1)/(n+1) V (m/s) | belt dV run | demand V dV/B (g) "
-        "| latac run (g) | Table 1 radius (m) | tightest held turn (m) "
-        "| severe-turn threshold (m/s) |",
-        "|---|---|---|---|---|---|---|---|---|",
-    ]
+    rows = []
     for a in r["arithmetic"]:
         g = a["gear"]
         sev = r["severe_turn"][g]
@@ -40,54 +43,92 @@ def gear_table(r: dict) -> str:
             if sev["speed_m_s"] is not None
             else "none up to top speed"
         )
-        lines.append(
-            f"| {g} | {a['top_speed_m_s']:.2f} | {a['dv_m_s']:.2f} | {_f(a.get('belt_dv_m_s'))} | "
-            f"{a['demand_g']:.2f} | {_f(a.get('lat_accel_g'))} | {a['table1_radius_m']:.2f} | "
-            f"{held} | {thr} |"
+        rows.append(
+            (
+                f"{g}",
+                f"{a['top_speed_m_s']:.2f}",
+                f"{a['dv_m_s']:.2f}",
+                _f(a.get("belt_dv_m_s")),
+                f"{a['demand_g']:.2f}",
+                _f(a.get("lat_accel_g")),
+                f"{a['table1_radius_m']:.2f}",
+                held,
+                thr,
+            )
         )
-    return "\n".join(lines)
+    columns = [
+        "gear",
+        "V top (m/s)",
+        "dV = 2(n-1)/(n+1) V (m/s)",
+        "belt dV run",
+        "demand V dV/B (g)",
+        "latac run (g)",
+        "Table 1 radius (m)",
+        "tightest held turn (m)",
+        "severe-turn threshold (m/s)",
+    ]
+    return "\n".join([f"**{r['steering']}, mu {r['friction']:g}**\n", *_table(columns, rows)])
 
 
 def manoeuvre_tables(r: dict) -> str:
-    out = [
-        f"Steer step at half top speed ({r['steering']}, mu {r['friction']:g}): "
-        "| gear | rise time (s) | overshoot (%) | peak side slip (deg) | peak roll (deg) | loss |",
-        "|---|---|---|---|---|---|",
-    ]
-    out[0] = out[0].split(": ")[0] + ":\n\n" + out[0].split(": ", 1)[1]
-    for s in r["steer_step"]:
-        out.append(
-            f"| {s['gear']} | {_f(s.get('rise_time_s'), '.1f')} | "
-            f"{_f(s.get('overshoot_pct'), '.1f')} | {_f(s['peak_side_slip_deg'], '.1f')} | "
-            f"{_f(s['peak_roll_deg'], '.1f')} | {_loss(s['loss'])} |"
-        )
-    out += [
-        "",
-        "Braking in a full-steer turn from half top speed:\n",
-        "| gear | speed (m/s) | stop time (s) | stop distance (m) | peak side slip (deg) "
-        "| peak roll (deg) | loss |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for s in r["braking_in_turn"]:
-        out.append(
-            f"| {s['gear']} | {_f(s.get('speed_at_brake_m_s'))} | "
-            f"{_f(s.get('stop_time_s'), '.1f')} | {_f(s.get('stop_distance_m'), '.1f')} | "
-            f"{_f(s.get('peak_side_slip_deg'), '.1f')} | {_f(s.get('peak_roll_deg'), '.1f')} "
-            f"| {_loss(s['loss'])} |"
-        )
-    out += [
-        "",
-        "Slalom (cones 30 m apart, path +-1.5 m, 0.8 of top speed):\n",
-        "| gear | speed (m/s) | peak latac (g) | peak side slip (deg) | peak roll (deg) "
-        "| RMS path error (m) | cones | loss |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    for s in r["slalom"]:
-        out.append(
-            f"| {s['gear']} | {s['entry_speed_m_s']:.2f} | {s['peak_lat_accel_g']:.2f} | "
-            f"{_f(s['peak_side_slip_deg'], '.1f')} | {_f(s['peak_roll_deg'], '.1f')} | "
-            f"{s['rms_path_error_m']:.2f} | {s['cones_passed']} | {_loss(s['loss'])} |"
-        )
+    slip, roll = "peak side slip (deg)", "peak roll (deg)"
+    out = [f"Steer step at half top speed ({r['steering']}, mu {r['friction']:g}):\n"]
+    out += _table(
+        ["gear", "rise time (s)", "overshoot (%)", slip, roll, "loss"],
+        [
+            (
+                f"{s['gear']}",
+                _f(s.get("rise_time_s"), ".1f"),
+                _f(s.get("overshoot_pct"), ".1f"),
+                _f(s["peak_side_slip_deg"], ".1f"),
+                _f(s["peak_roll_deg"], ".1f"),
+                _loss(s["loss"]),
+            )
+            for s in r["steer_step"]
+        ],
+    )
+    out += ["", "Braking in a full-steer turn from half top speed:\n"]
+    out += _table(
+        ["gear", "speed (m/s)", "stop time (s)", "stop distance (m)", slip, roll, "loss"],
+        [
+            (
+                f"{s['gear']}",
+                _f(s.get("speed_at_brake_m_s")),
+                _f(s.get("stop_time_s"), ".1f"),
+                _f(s.get("stop_distance_m"), ".1f"),
+                _f(s.get("peak_side_slip_deg"), ".1f"),
+                _f(s.get("peak_roll_deg"), ".1f"),
+                _loss(s["loss"]),
+            )
+            for s in r["braking_in_turn"]
+        ],
+    )
+    out += ["", "Slalom (cones 30 m apart, path +-1.5 m, 0.8 of top speed):\n"]
+    out += _table(
+        [
+            "gear",
+            "speed (m/s)",
+            "peak latac (g)",
+            slip,
+            roll,
+            "RMS path error (m)",
+            "cones",
+            "loss",
+        ],
+        [
+            (
+                f"{s['gear']}",
+                f"{s['entry_speed_m_s']:.2f}",
+                f"{s['peak_lat_accel_g']:.2f}",
+                _f(s["peak_side_slip_deg"], ".1f"),
+                _f(s["peak_roll_deg"], ".1f"),
+                f"{s['rms_path_error_m']:.2f}",
+                f"{s['cones_passed']}",
+                _loss(s["loss"]),
+            )
+            for s in r["slalom"]
+        ],
+    )
     out += ["", f"Pivot steer: {r['pivot']['reason']}."]
     return "\n".join(out)
 
@@ -97,18 +138,22 @@ def verdict_text(verdicts: dict) -> str:
 
 
 def comparison_table(rows: list[dict]) -> str:
+    columns = ["steering", "study", "episodes", "loss of control [Wilson 95%]", "cone strikes"]
+    columns += ["success", "mean speed (m/s)"]
     lines = [
-        "| steering | study | episodes | loss of control [Wilson 95%] | cone strikes "
-        "| success | mean speed (m/s) |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for c in rows:
-        lines.append(
-            f"| {c['steering']} | {c['study']} | {c['episodes']} | {100 * c['loc_rate']:.1f}% "
-            f"[{100 * c['wilson_low']:.1f}, {100 * c['wilson_high']:.1f}] | {c['cone_strike']} | "
-            f"{100 * c['success_rate']:.1f}% | {_f(c['mean_speed_m_s'])} |"
+        (
+            f"{c['steering']}",
+            f"{c['study']}",
+            f"{c['episodes']}",
+            f"{100 * c['loc_rate']:.1f}% [{100 * c['wilson_low']:.1f}, "
+            f"{100 * c['wilson_high']:.1f}]",
+            f"{c['cone_strike']}",
+            f"{100 * c['success_rate']:.1f}%",
+            _f(c["mean_speed_m_s"]),
         )
-    return "\n".join(lines)
+        for c in rows
+    ]
+    return "\n".join(_table(columns, lines))
 
 
 def markdown(doc: dict) -> str:
