@@ -34,6 +34,11 @@ class Setting:
         return self.parser(self.name, value)
 
 
+def top_level(name: str, parser: Callable, doc: str, modes: tuple[str, ...] = ACTION_MODES):
+    """The :class:`Setting` of the top-level :class:`EnvConfig` field ``name``."""
+    return Setting(name, None, name, parser, doc, modes)
+
+
 SETTINGS: tuple[Setting, ...] = (
     # course
     Setting(
@@ -212,110 +217,82 @@ SETTINGS: tuple[Setting, ...] = (
         "one-off penalty at the first cone strike (the finish is forfeit too)",
     ),
     # top level
-    Setting(
-        "max_track_speed",
-        None,
+    top_level(
         "max_track_speed",
         Number(0.1, 50.0, "m/s"),
         "belt speed at action +-1",
         modes=("tracks",),
     ),
-    Setting(
-        "control_dt",
-        None,
+    top_level(
         "control_dt",
         Number(1e-3, 1.0, "s"),
         "one env step; a whole multiple of the physics substep (0.01 s)",
     ),
-    Setting(
-        "target_speed",
-        None,
+    top_level(
         "target_speed",
         Span(0.5, 25.0, "m/s"),
         "the demanded pace, drawn per episode: the speed the driver is asked to hold",
     ),
-    Setting(
-        "initial_speed",
-        None,
+    top_level(
         "initial_speed",
         OrNone(Span(0.0, 30.0, "m/s"), "the episode's target speed"),
         "speed straight ahead at reset, settled on the suspension",
     ),
-    Setting(
-        "initial_offset",
-        None,
+    top_level(
         "initial_offset",
         Span(-5.0, 5.0, "m"),
         "start left of the centreline, drawn per episode (the lane change: +-0.15 m)",
     ),
-    Setting(
-        "initial_heading",
-        None,
+    top_level(
         "initial_heading",
         Span(-0.5, 0.5, angle=True),
         "start turned from the centreline, drawn per episode (the lane change: +-0.01 rad)",
     ),
-    Setting(
-        "throttle_levels",
-        None,
+    top_level(
         "throttle_levels",
         Integer(2, 101),
         "throttle indices 0..K-1",
         modes=("gear",),
     ),
-    Setting(
-        "steering",
-        None,
+    top_level(
         "steering",
         Choice(STEERING),
         "the steer: `'fixed'` (the TN15X: left / none / right at the gear's ratio) or"
         " `'variable'` (`steer_levels` positions, difference proportional to the fraction)",
         modes=("gear",),
     ),
-    Setting(
-        "steer_levels",
-        None,
+    top_level(
         "steer_levels",
         Integer(3, 101, odd=True),
         "a variable steer's positions: index 0 full left to L-1 full right, the middle"
         " one straight (`steering='variable'` only)",
         modes=("gear",),
     ),
-    Setting(
-        "steer_authority",
-        None,
+    top_level(
         "steer_authority",
         Number(0.0, 10.0, open_lo=True),
         "what-if: the scale of the steer's largest belt speed difference; 1: the TN15X's,"
         " 2 (n-1)/(n+1) x the mean belt speed at that gear and throttle",
         modes=("gear",),
     ),
-    Setting(
-        "observe_friction",
-        None,
+    top_level(
         "observe_friction",
         Flag(),
         "append the friction under each track to the observation",
     ),
-    Setting(
-        "preview_distances",
-        None,
+    top_level(
         "preview_distances",
         Distances(0.0, 1e3),
         "curvature preview distances ahead",
     ),
-    Setting(
-        "third_gear_ratio",
-        None,
+    top_level(
         "third_gear_ratio",
         ThirdGearRatio(),
         "third gear's steer ratio",
         modes=("gear",),
     ),
     Setting("vehicle_params", None, "vehicle", Vehicle(), "the vehicle's physical parameters"),
-    Setting(
-        "action_mode",
-        None,
+    top_level(
         "action_mode",
         ActionMode(),
         "the controls: `'tracks'` (two belt speeds) or `'gear'` (gear, steer, throttle);"
