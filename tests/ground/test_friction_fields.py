@@ -147,17 +147,17 @@ def test_tiled_course_maps_equal_the_dense_maps(name, course, cell):
             assert fmap.nbytes < grid.nbytes / 10
 
 
-def _old_patch(mu_base, mu_patch, x_range, y_range, cell):
-    """FrictionMap.patch's dense grid, as it was built before tiling."""
-    (xa, xb), (ya, yb) = x_range, y_range
-    x0 = math.floor(xa / cell) * cell - cell
-    y0 = math.floor(ya / cell) * cell - cell
-    nx = int(math.ceil((xb - x0) / cell)) + 1
-    ny = int(math.ceil((yb - y0) / cell)) + 1
-    xc = x0 + (np.arange(nx) + 0.5) * cell
-    yc = y0 + (np.arange(ny) + 0.5) * cell
-    inside = ((yc >= ya) & (yc < yb))[:, None] & ((xc >= xa) & (xc < xb))[None, :]
-    return np.where(inside, mu_patch, mu_base), x0, y0
+def _patch_grid(fmap, start, end):
+    """The open-ground patch by its definition, on ``fmap``'s 1 m cells: ``LOW`` where
+    the cell's centre lies in [start, end) x [-50, 50), ``MU`` elsewhere; the grid
+    whole metres and one to two cells beyond the patch on every side."""
+    x_min, x_max, y_min, y_max = fmap.extent
+    assert (y_min, y_max) == (-51.0, 51.0) and x_min == math.floor(x_min)
+    assert start - 2.0 < x_min <= start - 1.0 and end + 1.0 <= x_max < end + 2.0
+    xc = np.arange(x_min, x_max) + 0.5
+    yc = np.arange(y_min, y_max) + 0.5
+    across = (np.abs(yc) < 50.0)[:, None]
+    return np.where(across & ((xc >= start) & (xc < end))[None, :], LOW, MU), x_min, y_min
 
 
 @pytest.mark.parametrize("scenario,u", DRAWS + [("uniform", (0.0, 0.0, 0.0))])
@@ -166,7 +166,7 @@ def test_tiled_open_ground_maps_equal_the_dense_maps(scenario, u):
     fmap, desc = friction_map(_draw(scenario, u), FrictionConfig(), None)
     if scenario == "patch":
         start, end = desc["start_m"], desc["start_m"] + desc["length_m"]
-        grid, x0, y0 = _old_patch(MU, LOW, (start, end), (-50.0, 50.0), 1.0)
+        grid, x0, y0 = _patch_grid(fmap, start, end)
     elif scenario == "split":
         left, right = (LOW, MU) if desc["slippery_side"] == "left" else (MU, LOW)
         grid, x0, y0 = np.array([[right], [left]]), 0.0, -1.0

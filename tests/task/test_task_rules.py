@@ -135,16 +135,10 @@ def test_reward_terms_by_hand():
     np.testing.assert_array_equal(t.late, [0.0, 0.0, -12.0])
     np.testing.assert_allclose(t.total(), [0.1, -20.05, 33.0875], rtol=1e-14)
     np.testing.assert_array_equal(t.pace, [0.0, 0.0, 0.0])  # off by default
-    assert set(t.as_info()) == {
-        "reward_pace",
-        "reward_progress",
-        "reward_overspeed",
-        "reward_lateral",
-        "reward_loss_of_control",
-        "reward_finish",
-        "reward_late",
-        "reward_cone_strike",
-    }
+    info = t.as_info()  # each term under its field's name, prefixed
+    assert list(info) == [f"reward_{name}" for name in RewardTerms._fields]
+    for name in RewardTerms._fields:
+        np.testing.assert_array_equal(info[f"reward_{name}"], getattr(t, name))
     np.testing.assert_array_equal(t.cone_strike, [0.0, 0.0, 0.0])  # no gates: none
     struck = reward_terms(
         np.ones(2), np.ones(2), np.zeros(2), np.zeros(2, bool), np.zeros(2, bool),
