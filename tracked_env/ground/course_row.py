@@ -6,6 +6,49 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = [
+    "ARC",
+    "CLOTHOID",
+    "CORNERS",
+    "COS0",
+    "COSA",
+    "CX",
+    "CY",
+    "GATE",
+    "GL_NODES",
+    "GL_WEIGHTS",
+    "H0",
+    "H1",
+    "HEADER",
+    "KIND",
+    "LEFT",
+    "LEN",
+    "LENGTH",
+    "MAX_CORNERS",
+    "MAX_CURVATURE",
+    "MAX_PIECES",
+    "NCORNERS",
+    "NCOURSE",
+    "NPIECE",
+    "NPIECES",
+    "OFFSET",
+    "P1",
+    "P2",
+    "P3",
+    "PIECE_KINDS",
+    "RIGHT",
+    "S0",
+    "SIN0",
+    "STRAIGHT",
+    "X0",
+    "X1",
+    "Y0",
+    "Y1",
+    "course_length",
+    "piece",
+    "piece_count",
+]
+
 # ---------------------------------------------------------------- the row layout
 
 STRAIGHT, ARC, CLOTHOID, OFFSET = 0, 1, 2, 3
