@@ -1,4 +1,4 @@
-"""The tiled scenario maps (tracked_env.ground.friction_fields, via terrain.friction_map) equal
+"""The tiled scenario maps (tracked_env.ground.friction_fields, via scenarios.friction_map) equal
 the dense maps they replace, bit for bit, and the memory budget refuses a map before it
 is built.
 
@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-import tracked_env.ground.friction_scenarios as terrain
+import tracked_env.ground.friction_scenarios as scenarios
 from tracked_env import ground as C
 from tracked_env.config import SETTINGS_BY_NAME, CourseConfig, FrictionConfig
 from tracked_env.ground.course_specs import draw_row
@@ -30,7 +30,7 @@ from tracked_env.physics import VehicleParams
 FINEST = SETTINGS_BY_NAME["friction_cell"].parser.lo  # [m] 0.05
 CELLS = (FrictionConfig().cell, FINEST)
 MU, LOW = 0.8, 0.2
-#: the centreline sampling step of the maps' extent [m] (terrain._course_maps)
+#: the centreline sampling step of the maps' extent [m] (scenarios._course_maps)
 STEP = 2.0
 
 
@@ -53,7 +53,7 @@ def _dense_field(c, x0, y0, nx, ny, cell, kind, lo, hi, mu_in, mu_out, out):
 def _dense_map(draw: dict, cell: float, course: np.ndarray):
     """(grid, x0, y0) of the pre-tiling construction."""
     desc: dict = {}
-    kind, lo, hi, mu_in, mu_out = terrain._course_field(
+    kind, lo, hi, mu_in, mu_out = scenarios._course_field(
         draw["scenario"], draw["mu"], draw["low_mu"], draw["u"], course, desc
     )
     pts = C.centreline(course, step=STEP)
@@ -204,7 +204,7 @@ def test_a_map_above_the_budget_is_refused_before_it_is_allocated(monkeypatch):
     def never(*args, **kwargs):
         raise AssertionError("a refused map was filled")
 
-    monkeypatch.setattr(terrain, "fill_fields", never)
+    monkeypatch.setattr(scenarios, "fill_fields", never)
     with pytest.raises(ValueError, match=rf"{need:.3g} MB.*friction_memory_mb=0\.5 MB"):
         friction_map(draw, FrictionConfig(cell=FINEST, memory_mb=0.5), WORST)
 

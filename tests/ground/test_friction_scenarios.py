@@ -3,7 +3,7 @@ draws on the course of test_course_geometry (20 m approach, radius 10 m, 90 deg 
 25 m exit, 7 m road). Points are chosen at least 1.5 m from every friction boundary,
 so the 1 m map cells cannot blur them.
 
-Expected geometry, by the scenario rules in terrain.friction_map (arc = 10 * pi/2 =
+Expected geometry, by the scenario rules in friction_scenarios.friction_map (arc = 10 * pi/2 =
 15.708 m, corner entry at s = 20 m):
 - patch, u = (0.5, 0.5): start = 20 - 5 + 0.5 (5 + arc / 2) = 21.427 m, length =
   (0.3 + 0.25) arc + 5 = 13.639 m, so the patch covers s in [21.427, 35.066);

@@ -288,7 +288,7 @@ def _reference_map(draw, fcfg, course):
 
 
 def test_batched_friction_maps_equal_the_per_episode_maps():
-    """terrain.friction_maps (one projection for every course grid) gives, bit for bit,
+    """friction_scenarios.friction_maps (one projection for every course grid) gives, bit for bit,
     the maps of sampling each scenario's field cell by cell."""
     fcfg = FrictionConfig(weights=(0.1, 0.3, 0.3, 0.3), cell=0.7)
     rng = np.random.default_rng(11)
