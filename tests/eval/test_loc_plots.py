@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from eval.loc import plots
+from tests.images import TAB, cells, count_of, read_png
 
 
 def test_loss_paths_have_axis_labels_and_a_legend(tmp_path, monkeypatch):
@@ -26,7 +27,22 @@ def test_loss_paths_have_axis_labels_and_a_legend(tmp_path, monkeypatch):
         for kind in ("rollover", "road_departure", "rollover", "spin_out")
     ]
     assert plots.loss_paths(episodes, tmp_path / "loss_paths.png")
-    assert (tmp_path / "loss_paths.png").stat().st_size > 0
+    # the picture (3 x 2 panels of 4.2 x 4 in, a 0.4 in legend strip, 100 dpi): a blue
+    # path in each of the 4 episodes' panels, ended by its kind's marker (purple
+    # rollover, orange road departure, red spin out), the 2 spare panels empty
+    img = read_png(tmp_path / "loss_paths.png", (1260, 840))
+    panels = cells(img, 2, 3, height=800)
+    marker = {"rollover": "purple", "road_departure": "orange", "spin_out": "red"}
+    for k, panel in enumerate(panels):
+        drawn = {c: count_of(panel, TAB[c]) for c in ("blue", "purple", "orange", "red")}
+        if k >= len(episodes):
+            assert not any(drawn.values()), (k, drawn)
+            continue
+        kind = marker[episodes[k]["kind"]]
+        assert drawn.pop("blue") > 100 and drawn.pop(kind) > 40, (k, kind)
+        assert not any(drawn.values()), (k, drawn)  # no other kind's marker
+    strip = img[800:]  # the legend: its path line and the three markers
+    assert all(count_of(strip, TAB[c]) > 20 for c in ("blue", "purple", "orange", "red"))
     (fig,) = figures
     used = [ax for ax in fig.axes if ax.axison]
     assert len(used) == 4

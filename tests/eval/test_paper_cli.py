@@ -13,8 +13,17 @@ import math
 import pytest
 
 from eval import paper
+from tests.images import CYCLE, count_of, read_png
 
-FIGURES = ("fig6.png", "fig7.png", "fig8.png", "fig9.png", "fig10.png", "braking.png")
+#: each figure's size in pixels and the colour cycle's entries of its model curves
+FIGURES = {
+    "fig6.png": ((900, 840), (0, 2)),
+    "fig7.png": ((900, 780), (0, 1)),
+    "fig8.png": ((960, 600), (0, 1)),
+    "fig9.png": ((960, 600), (0, 1)),
+    "fig10.png": ((960, 900), (0, 1)),
+    "braking.png": ((960, 720), (0, 3)),
+}
 FIG7_9_KEYS = ("radius_m", "side_slip_deg", "side_slip_peak_deg", "roll_deg", "roll_peak_deg")
 
 
@@ -29,14 +38,18 @@ def run(tmp_path_factory):
     return out, result
 
 
-def test_writes_every_figure_non_empty(run):
+def test_writes_every_figure_with_its_curves(run):
+    """Each figure at its size (inches x 120 dpi) with its model curves in their colours
+    (C0, C1: the two frictions of Figs 7-9 and the two speeds of Fig 10; Fig 6's turns
+    C0 and its hull modes C2; braking's C3 and C0, before and after) and no other
+    colour of the cycle (C3 and C7, red and grey, also mark the paper's values)."""
     out, _ = run
-    for name in FIGURES:
-        path = out / name
-        assert path.is_file(), name
-        with open(path, "rb") as fh:
-            assert fh.read(8) == b"\x89PNG\r\n\x1a\n", f"{name} is not a PNG"
-        assert path.stat().st_size > 10_000, f"{name} looks empty"
+    for name, (size, colours) in FIGURES.items():
+        img = read_png(out / name, size)
+        drawn = [count_of(img, c) for c in CYCLE]
+        assert all(drawn[i] > 100 for i in colours), (name, drawn)
+        others = set(range(len(CYCLE))) - set(colours) - {3, 7}
+        assert all(drawn[i] == 0 for i in others), (name, drawn)
 
 
 def test_json_is_strict_and_matches_what_is_returned(run):

@@ -5,7 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from tests.images import TAB, mask_of, read_png
 from train import curve
+
+#: curve.png: 7 x 5.5 in at 100 dpi
+SIZE = (700, 550)
 
 
 def _monitor(path, rows):
@@ -25,7 +29,13 @@ def test_segments_are_joined_in_step_order_and_drawn(tmp_path):
     assert m["success"].tolist() == [False, True, True]
     assert m["loss"].tolist() == [True, False, False]
     assert curve.main([str(tmp_path)]) == 0
-    assert (tmp_path / "curve.png").stat().st_size > 1000
+    # one full window (3 episodes): the return in the upper panel, the two rates in the
+    # lower one, each a marker
+    img = read_png(tmp_path / "curve.png", SIZE)
+    for colour, rows in (("blue", slice(0, SIZE[1] // 2)), ("green", slice(SIZE[1] // 2, None)),
+                         ("red", slice(SIZE[1] // 2, None))):  # fmt: skip
+        mask = mask_of(img, TAB[colour])
+        assert mask[rows].sum() > 20 and mask.sum() == mask[rows].sum(), colour
 
 
 def test_the_window_follows_the_runs_length():
@@ -62,6 +72,21 @@ def test_the_curve_starts_at_the_first_full_window(tmp_path, monkeypatch):
     # the step lies within one window of the change: 5% of the run, not a ramp over it
     rising = x[(success > 0) & (success < 100)]
     assert rising.min() > 100 * 500 and rising.max() < 100 * (500 + window)
+    # and so the picture: the return flat along the upper panel, from step 5,000 to
+    # 100,000; the success rate crossing the lower panel's middle (40% to 60%) rising,
+    # the loss rate falling, both where the data does (steps 52,000 to 53,000)
+    img = read_png(tmp_path / "curve.png", SIZE)
+    rows, cols = np.nonzero(mask_of(img, TAB["blue"]))
+    assert rows.max() - rows.min() <= 3 and rows.max() < SIZE[1] // 2
+    left, right = cols.min(), cols.max()
+    for colour, sign in (("green", -1), ("red", 1)):
+        rows, cols = np.nonzero(mask_of(img, TAB[colour]))
+        top, bottom = rows.min(), rows.max()  # 100% and 0%: the flat ends
+        assert top > SIZE[1] // 2
+        middle = (rows > top + 0.4 * (bottom - top)) & (rows < top + 0.6 * (bottom - top))
+        steps = x[0] + (cols[middle] - left) / (right - left) * (x[-1] - x[0])
+        assert steps.min() > 51_500 and steps.max() < 53_500, (colour, steps.min(), steps.max())
+        assert sign * np.corrcoef(cols[middle], rows[middle])[0, 1] > 0.9  # up: rows fall
 
 
 def test_rolling_mean_over_the_last_n():
