@@ -12,6 +12,7 @@ import pytest
 from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecNormalize
 
+import agents
 from tracked_env.adapters.sb3 import make_vec_env
 from train.config_io import load_hyperparams, ppo_kwargs, read_yaml
 from train.ppo import main
@@ -27,9 +28,7 @@ def _run(out, config, *extra):
     return main([*argv, *extra])
 
 
-def test_short_run_writes_everything_and_prints_the_table(
-    tmp_path, small_config, agents_available, capsys
-):
+def test_short_run_writes_everything_and_prints_the_table(tmp_path, small_config, capsys):
     out = tmp_path / "run"
     code = _run(out, small_config, "--timesteps", str(3 * ROLLOUT - 100), "--eval-episodes", "4")
     assert code == 0
@@ -54,6 +53,13 @@ def test_short_run_writes_everything_and_prints_the_table(
     assert cfg["run"]["status"] == "finished" and cfg["run"]["num_timesteps"] == 3 * ROLLOUT
     assert cfg["run"]["steps_per_s"] > 0 and cfg["run"]["versions"] == versions()
     assert cfg["eval"]["episodes"] == 4 and set(cfg["eval"]["results"]) == {"ppo", "path"}
+    # the evaluation is agents.evaluate's: the path driver's row is its run of the same
+    # seeded episodes
+    path = agents.evaluate("path", ENV, 4, cfg["eval"]["seed"], env_kwargs=cfg["env_kwargs"])
+    got = cfg["eval"]["results"]["path"]
+    assert (got["episodes"], got["successes"], got["losses_of_control"]) == (
+        4, path["successes"], path["losses_of_control"])  # fmt: skip
+    assert got["mean_speed"] == pytest.approx(path["mean_speed"])
     if importlib.util.find_spec("tensorboard") is not None:
         assert list((out / "tb").rglob("events.out.tfevents.*"))
     with open(out / "train_0.monitor.csv") as f:  # the Monitor CSV under --out

@@ -149,8 +149,7 @@ def test_sigterm_saves_and_exits_143(tmp_path, small_config):
     assert (out / "model.zip").is_file() and (out / "vecnormalize.pkl").is_file()
 
 
-def test_resume_keeps_the_runs_command_and_its_evaluation(tmp_path, small_config, updates,
-                                                          agents_available):  # fmt: skip
+def test_resume_keeps_the_runs_command_and_its_evaluation(tmp_path, small_config, updates):
     """The newcomer's run: ``--timesteps N --eval-episodes 50``, interrupted, then
     ``--resume DIR``: config.yml keeps the first command, adds the second, and the
     resumed run evaluates the episodes the first asked for (not the default 200)."""
