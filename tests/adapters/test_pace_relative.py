@@ -47,6 +47,7 @@ def test_a_gear_env_and_a_step_before_reset_are_refused():
         PaceRelativeAction(gym.make(ID)).step(np.zeros(2, np.float32))
 
 
+@pytest.mark.integration
 def test_importable_and_usable_without_sb3_or_torch():
     code = (
         "import sys\n"

@@ -17,6 +17,8 @@ from stable_baselines3 import PPO
 from tests.env_helpers import ENV_IDS, TRACKS_ID
 from tracked_env.adapters.sb3 import make_vec_env
 
+pytestmark = pytest.mark.integration  # PPO training
+
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_ppo_trains_saves_and_predicts(env_id, tmp_path):

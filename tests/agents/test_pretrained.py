@@ -39,6 +39,7 @@ def test_shipped_model_loads_and_acts(name):
     np.testing.assert_allclose(batch[0], a, rtol=1e-6, atol=1e-7)
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("name", sorted(SHIPPED))
 def test_shipped_model_still_drives(name):
     env_id, least = SHIPPED[name]

@@ -62,6 +62,7 @@ def test_register_envs_twice_is_harmless():
     gym.make(ENV_IDS[0]).close()
 
 
+@pytest.mark.integration
 def test_reimport_does_not_re_register():
     """Importing twice in a fresh process gives no "overriding environment" warning."""
     proc = run_fresh(
@@ -79,6 +80,7 @@ def test_reimport_does_not_re_register():
     assert proc.stdout.strip() == "ok"
 
 
+@pytest.mark.integration
 def test_make_with_module_prefix_in_fresh_process():
     proc = run_fresh(
         """
@@ -99,6 +101,7 @@ def test_make_with_module_prefix_in_fresh_process():
     assert int(proc.stdout.strip()) == tracked_env.MAX_EPISODE_STEPS
 
 
+@pytest.mark.integration
 def test_import_does_not_import_stable_baselines3():
     proc = run_fresh(
         """

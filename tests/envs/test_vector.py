@@ -461,6 +461,7 @@ def test_vector_env_pickles(env_id):
     np.testing.assert_array_equal(r1[0], r2[0])
 
 
+@pytest.mark.integration
 def test_subproc_vec_env_over_make():
     from stable_baselines3.common.env_util import make_vec_env as sb3_make_vec_env
     from stable_baselines3.common.vec_env import SubprocVecEnv

@@ -8,10 +8,14 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from eval.bench import train as bench_train
 
 ROOT = Path(__file__).resolve().parents[2]
 ROWS = ("CVRT-Corner-v0", "CVRT-CornerGear-v0", "Pendulum-v1")
+
+pytestmark = pytest.mark.integration  # a subprocess, PPO rollouts and updates
 
 
 def test_train_quick_prints_three_rows_and_writes_the_json(tmp_path):

@@ -20,6 +20,9 @@ from eval.loc.sweep import Block
 
 from .conftest import assert_refused, interrupting_run_jobs
 
+#: one xdist worker for the module: the reference search (a module fixture) is made once
+pytestmark = pytest.mark.xdist_group("test_envelope_cli")
+
 #: 10 episodes a pace, a threshold of 0.3 (10 episodes can show a rate below 0.3: 0 of
 #: 10 has an upper bound of 0.28), and a 20 s limit
 BASE = ["--grid", "friction=0.3,0.84", "radius=15", "--speeds", "4:12", "--episodes", "10"]

@@ -11,7 +11,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[2]
+
+pytestmark = pytest.mark.integration  # python -m eval.loc in a subprocess
 
 
 def pooled_intervals(out) -> dict[str, dict]:

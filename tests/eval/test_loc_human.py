@@ -9,7 +9,11 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 from tests.eval.test_loc_drivers import ROOT, pooled_intervals
+
+pytestmark = pytest.mark.integration  # python -m eval.loc in a subprocess
 
 
 def test_novice_loses_control_more_often_than_expert_on_low_friction(tmp_path):

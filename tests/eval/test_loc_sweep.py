@@ -18,6 +18,9 @@ from tracked_env.task.loss_of_control import LOC_KINDS
 
 from .conftest import counting_run_jobs, interrupting_run_jobs
 
+#: one xdist worker for the module: the reference sweep (a module fixture) is made once
+pytestmark = pytest.mark.xdist_group("test_loc_sweep")
+
 #: 4 conditions, a tight corner at a brisk pace, so both outcomes occur
 GRID = ["--grid", "friction=0.2,0.8", "radius=15", "speed=8", "patch=none,corner"]
 EPISODES = 12

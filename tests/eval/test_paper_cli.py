@@ -15,6 +15,9 @@ import pytest
 from eval import paper
 from tests.images import CYCLE, count_of, read_png
 
+#: one xdist worker for the module: the paper run (a module fixture) is made once
+pytestmark = pytest.mark.xdist_group("test_paper_cli")
+
 #: each figure's size in pixels and the colour cycle's entries of its model curves
 FIGURES = {
     "fig6.png": ((900, 840), (0, 2)),

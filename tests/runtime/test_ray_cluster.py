@@ -31,7 +31,9 @@ from tracked_env.runtime import ray_cluster as cluster  # noqa: E402
 from train import ppo as train_ppo  # noqa: E402
 from train.config_io import read_yaml  # noqa: E402
 
-pytestmark = pytest.mark.ray
+#: integration, except the two checks without a cluster or a subprocess (unmarked)
+pytestmark = [pytest.mark.ray, pytest.mark.xdist_group("ray")]
+integration = pytest.mark.integration
 
 ROOT = Path(__file__).resolve().parents[2]
 # 2 conditions x 100 episodes = 4 blocks; tasks of 50 episodes: 4 tasks of one block
@@ -41,12 +43,9 @@ RAY = ["--backend", "ray", "--task-episodes", "50"]
 
 
 @pytest.fixture(scope="module")
-def local_cluster():
-    if ray.is_initialized():
-        ray.shutdown()
-    r = cluster.connect(num_cpus=2)
-    yield r
-    r.shutdown()
+def local_cluster(ray_cluster):
+    """The session's cluster (tests/conftest.py), shared with eval's Ray tests."""
+    return ray_cluster
 
 
 @pytest.fixture(scope="module")
@@ -74,6 +73,7 @@ def _header(out: Path) -> dict:
 # ---------------------------------------------------------------- sweeps
 
 
+@integration
 def test_sweep_on_ray_equals_the_serial_sweep(local_cluster, serial_sweep, tmp_path):
     out = tmp_path / "loc"
     assert loc_cli.main([*SWEEP, *RAY, "--out", str(out)]) == 0
@@ -99,6 +99,7 @@ def _ray_workers_running(name: str) -> list[int]:
     return pids
 
 
+@integration
 def test_a_worker_killed_mid_sweep_is_retried_with_the_same_results(
     local_cluster, serial_sweep, tmp_path
 ):
@@ -135,18 +136,25 @@ def test_a_worker_killed_mid_sweep_is_retried_with_the_same_results(
     assert len(_block_files(out)) == 4
 
 
+@integration
 def test_a_ppo_sweep_on_ray_equals_the_serial_sweep(local_cluster, tmp_path):
     """The PPO driver too: torch on one thread and 128 episodes at once in a worker,
-    its default threads and 256 at once here, the same outcomes."""
+    two threads and 256 at once here, the same outcomes."""
     ppo = ["--driver", "ppo:agents/pretrained/corner", "--grid", "friction=0.5", "radius=30",
            "--episodes", "100", "--paths", "0", "--no-progress"]  # fmt: skip
     serial, on_ray = tmp_path / "serial", tmp_path / "ray"
-    assert loc_cli.main([*ppo, "--out", str(serial)]) == 0
+    threads = torch.get_num_threads()
+    torch.set_num_threads(2)  # whatever this process was given (one a worker under xdist)
+    try:
+        assert loc_cli.main([*ppo, "--out", str(serial)]) == 0
+    finally:
+        torch.set_num_threads(threads)
     assert loc_cli.main([*ppo, *RAY, "--out", str(on_ray)]) == 0
     assert _files(on_ray) == _files(serial)
     assert _header(on_ray)["run"]["tasks"] == 2
 
 
+@integration
 @pytest.mark.parametrize("resume", ["ray", "serial"])
 def test_an_interrupted_ray_sweep_resumes_without_redoing_work(
     local_cluster, serial_sweep, tmp_path, monkeypatch, resume
@@ -190,6 +198,7 @@ def small_hyperparams(tmp_path_factory) -> Path:
     return write_small_config(tmp_path_factory.mktemp("hp") / "small.yml")
 
 
+@integration
 def test_each_seed_on_ray_is_the_serial_run_of_that_seed(
     local_cluster, small_hyperparams, tmp_path
 ):
@@ -272,6 +281,7 @@ LOOPBACK_HEX = {
 }
 
 
+@integration
 def test_local_cluster_listens_on_loopback_only(local_cluster):
     local_cluster.get(local_cluster.remote(lambda: 1).remote())  # a worker is up
     mine = _descendants(os.getpid()) | {os.getpid()}
@@ -286,6 +296,7 @@ def _worker_env(name: str) -> str | None:
     return os.environ.get(name)
 
 
+@integration
 def test_local_cluster_has_usage_statistics_off(local_cluster):
     assert os.environ["RAY_USAGE_STATS_ENABLED"] == "0"
     remote = local_cluster.remote(_worker_env)
@@ -298,6 +309,7 @@ def test_local_cluster_has_usage_statistics_off(local_cluster):
 # ---------------------------------------------------------------- no Ray unless asked
 
 
+@integration
 def test_nothing_imports_ray_unless_a_ray_backend_is_asked_for():
     code = (
         "import sys, tracked_env, agents, eval.loc.cli, train.ppo, train.seeds; "
@@ -323,6 +335,7 @@ def test_missing_ray_is_named_before_any_work(tmp_path, monkeypatch, capsys):
     assert not out.exists()
 
 
+@integration
 def test_bench_ray_quick_compares_the_backends_on_the_same_work(local_cluster, tmp_path, capsys):
     from eval import bench
 
@@ -338,6 +351,7 @@ def test_bench_ray_quick_compares_the_backends_on_the_same_work(local_cluster, t
     assert "results identical block for block: yes" in capsys.readouterr().out
 
 
+@integration
 def test_interrupted_seeds_on_ray_save_and_resume(local_cluster, small_hyperparams, tmp_path):
     """Ctrl-C while seeds train on Ray: each run in flight stops after its rollout and
     comes back saved ("interrupted"); ``--resume DIR/seed<N>`` continues it."""

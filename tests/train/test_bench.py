@@ -7,6 +7,7 @@ import pytest
 from train.bench import measure, render
 
 
+@pytest.mark.integration
 def test_measure_with_a_config_and_with_sb3_defaults(small_config):
     row = measure("CVRT-Corner-v0", 512, small_config)
     assert row["timesteps"] >= 512 and row["n_envs"] == 8 and row["steps_per_s"] > 0

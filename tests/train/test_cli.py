@@ -28,6 +28,7 @@ def _run(out, config, *extra):
     return main([*argv, *extra])
 
 
+@pytest.mark.integration
 def test_short_run_writes_everything_and_prints_the_table(tmp_path, small_config, capsys):
     out = tmp_path / "run"
     code = _run(out, small_config, "--timesteps", str(3 * ROLLOUT - 100), "--eval-episodes", "4")
@@ -74,6 +75,7 @@ def test_short_run_writes_everything_and_prints_the_table(tmp_path, small_config
     assert action.shape == (2, 2)
 
 
+@pytest.mark.integration
 def test_verbose_1_gives_sb3_tables_with_one_success_rate(tmp_path, small_config, capsys):
     """SB3's per-rollout tables, with the task's statistics; SB3's own success rate (over
     the last 100 episodes, another window) is dropped so that only one stands there."""
@@ -94,6 +96,7 @@ def test_verbose_1_gives_sb3_tables_with_one_success_rate(tmp_path, small_config
     assert " steps, " not in text  # no short lines beside the tables
 
 
+@pytest.mark.integration
 def test_log_every_sets_the_lines(tmp_path, small_config, capsys):
     argv = ["--timesteps", str(4 * ROLLOUT), "--eval-episodes", "0", "--log-every", "2"]
     assert _run(tmp_path / "run", small_config, *argv) == 0
@@ -104,6 +107,7 @@ def test_log_every_sets_the_lines(tmp_path, small_config, capsys):
     ]
 
 
+@pytest.mark.integration
 def test_config_yml_repeats_the_hyperparameters(tmp_path, small_config):
     first, second = tmp_path / "a", tmp_path / "b"
     assert _run(first, small_config, "--timesteps", str(ROLLOUT), "--eval-episodes", "0") == 0
@@ -147,6 +151,7 @@ def test_bad_input_is_named_before_training(tmp_path, small_config, argv, messag
     assert not out.exists()  # nothing written
 
 
+@pytest.mark.integration
 def test_command_line_error_is_one_line():
     r = subprocess.run(
         [sys.executable, "-m", "train.ppo", "--timesteps", "-1"], capture_output=True, text=True
@@ -157,6 +162,7 @@ def test_command_line_error_is_one_line():
     )
 
 
+@pytest.mark.integration
 def test_seeds_one_after_another_are_the_single_runs_and_summarised(tmp_path, small_config):
     """--seeds N,M (serial backend): each seed's directory is the run --seed N makes."""
     import json

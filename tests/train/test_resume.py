@@ -23,6 +23,8 @@ from train.settings import DEFAULT_EVAL_SEED, UsageError
 
 from .conftest import N_ENVS, ROLLOUT
 
+pytestmark = pytest.mark.integration  # PPO training, every test
+
 
 class Updates(list):
     stop_at: int | None = None

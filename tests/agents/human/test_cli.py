@@ -24,6 +24,9 @@ from agents.human.script import load_script
 DEMO = Path(__file__).parents[3] / "agents" / "human" / "examples" / "corner_demo.jsonl"
 ROOT = Path(__file__).parents[3]
 
+#: one xdist worker for the module: the demo drive (a module fixture) is made once
+pytestmark = pytest.mark.xdist_group("test_cli")
+
 
 @pytest.fixture(autouse=True)
 def headless(monkeypatch):
@@ -139,6 +142,7 @@ def test_restart_starts_the_episode_again(demo_run, tmp_path):
     assert np.array_equal(mine["arrays"]["states"], theirs["arrays"]["states"])
 
 
+@pytest.mark.integration
 def test_sigkill_keeps_finished_episodes_and_the_rerun_resumes(tmp_path):
     out = tmp_path / "rec"
     cmd = [sys.executable, "-m", "agents.human", "--episodes", "2", "--seed", "0"]
@@ -213,6 +217,7 @@ def test_friction_is_hidden_unless_observed():
     assert any("mu" in x for x in conditions_lines(cond, True))
 
 
+@pytest.mark.integration
 def test_import_tracked_env_does_not_import_pygame():
     code = (
         "import sys, tracked_env, agents, agents.human.cli, agents.human.replay;"
