@@ -5,7 +5,9 @@ eval.loc's seeds, resume and reuse of the paces already run, and bad input."""
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import io
 import json
 import math
 
@@ -31,10 +33,18 @@ DRIVERS = ["--driver", "path", "--driver", "random"]
 
 
 @pytest.fixture(scope="module")
-def reference(tmp_path_factory):
+def reference_run(tmp_path_factory):
+    """One search of both drivers: its directory and what it printed."""
     out = tmp_path_factory.mktemp("envelope") / "ref"
-    assert main([*DRIVERS, *BASE, "--out", str(out)]) == 0
-    return out
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        assert main([*DRIVERS, *BASE, "--out", str(out)]) == 0
+    return out, printed.getvalue()
+
+
+@pytest.fixture(scope="module")
+def reference(reference_run):
+    return reference_run[0]
 
 
 def rows_of(out) -> list[dict]:
@@ -74,10 +84,8 @@ def test_the_envelope_files_and_verdicts_follow_from_the_counts(reference, capsy
     assert gap <= 0.5 and icy["settled"]  # refined to the default resolution
 
 
-def test_the_printed_table_is_the_run_s(tmp_path, capsys):
-    out = tmp_path / "e"
-    assert main([*DRIVERS, *BASE, "--out", str(out)]) == 0
-    printed = capsys.readouterr().out
+def test_the_printed_table_is_the_run_s(reference_run):
+    out, printed = reference_run
     for r in rows_of(out):
         assert f"| `{r['driver']}` | {r['friction']:g} | 15 |" in printed
         assert f"| {r['verdict']} |" in printed
