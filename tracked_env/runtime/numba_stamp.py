@@ -47,6 +47,12 @@ def run_time_imports(path: str, directory: str = PACKAGE_DIR) -> set[str]:
     """The package modules (dotted names) that the source at ``path`` imports when it
     runs: module and function level, ``TYPE_CHECKING`` blocks left out; ``from X import
     y`` counts ``X.y`` when ``y`` is a submodule, else ``X``."""
+    st = os.stat(path)  # a file parsed once per version of it
+    return set(_parsed_imports(os.path.abspath(path), directory, st.st_mtime_ns, st.st_size))
+
+
+@functools.lru_cache(maxsize=1024)
+def _parsed_imports(path: str, directory: str, mtime_ns: int, size: int) -> frozenset[str]:
     rel = os.path.relpath(path, directory).replace(os.sep, "/")[: -len(".py")].split("/")
     package = [PACKAGE, *rel[:-1]]  # a module's package; an ``__init__``'s own
     with open(path, encoding="utf-8") as f:
@@ -77,7 +83,7 @@ def run_time_imports(path: str, directory: str = PACKAGE_DIR) -> set[str]:
         visit(node)
 
     visit(tree)
-    return {m for m in found if _module_file(m, directory)}
+    return frozenset(m for m in found if _module_file(m, directory))
 
 
 def closure(path: str, directory: str = PACKAGE_DIR) -> list[str]:
