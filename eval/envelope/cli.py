@@ -40,6 +40,7 @@ from eval.loc.study import (
     run_header,
 )
 
+from ..independence import warning
 from . import plots
 from .bracket import parse_speeds
 from .results import pace_rows, row, to_csv, to_markdown
@@ -176,6 +177,14 @@ def run(args, plan: Plan) -> int:
     if plots.envelope(rows, plan.search.low, plan.search.high, out / "envelope.png"):
         made.append("envelope.png")
     print(to_markdown(header, rows), end="")
+    paces = {
+        f"{c.driver} {c.condition.key} at {v:g} m/s": os
+        for c in cells
+        for v, os in c.outcomes.items()
+    }
+    said = warning(paces)
+    if said:
+        print(said)
     rate = header["run"]["episodes_per_s"]
     rounds_text = f" over {rounds} round{'' if rounds == 1 else 's'}"
     print(closing_line(stats, rate, False, f"{rounds_text}; wrote {', '.join(made)} to {out}"))

@@ -17,6 +17,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..independence import warning
 from . import plots
 from .command import (
     add_driver_arguments,
@@ -158,6 +159,9 @@ def run(args, plan: Plan) -> int:
     if plots.loss_paths(eps, out / "loss_paths.png"):
         made.append("loss_paths.png")
     print(summary.split("\n\nPer condition")[0])
+    said = warning({f"{spec} {key}": os for (spec, key), os in results.items()})
+    if said:
+        print(said)
     rate = header["run"]["episodes_per_s"]
     wrote = f"; wrote results.csv, results.json, summary.md{''.join(', ' + m for m in made)}"
     print(closing_line(stats, rate, True, f"{wrote} to {out}"))

@@ -39,6 +39,13 @@ class EnvConfig:
     # episodes are those of before); the lane change's defaults are its own
     initial_offset: Range = (0.0, 0.0)
     initial_heading: Range = (0.0, 0.0)
+    # [-] run-to-run scatter of a test, drawn per episode after everything above (no
+    # draw while 0, so the corner's and the courses' episodes are those of before):
+    # the pace and entry speed within +- entry_speed_scatter x the pace, the friction
+    # within 1 +- friction_scatter times the episode's mu; the lane change's defaults
+    # and their sources are its own (tracked_env.envs.common, docs/courses.md)
+    entry_speed_scatter: float = 0.0
+    friction_scatter: float = 0.0
     throttle_levels: int = 5  # gear mode: throttle indices 0..K-1
     # gear mode's steer system: "fixed" (the CVR(T)'s TN15X transmission, public data:
     # one steer ratio per gear, [P] Sec. 1 and Table 1) or "variable" (an infinitely

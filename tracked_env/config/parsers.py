@@ -72,21 +72,32 @@ class Span:
         return Number(self.lo, self.hi, self.unit, self.angle)
 
     def __call__(self, name: str, value: Any) -> Range:
+        want = (
+            f"{name} must be a number or a (low, high) pair ([low, high], or low,high on"
+            f" the command line), got {value!r}"
+        )
+        if isinstance(value, str):  # "low,high" as a CLI's --env-kwargs item reads it
+            parts = value.split(",")
+            try:
+                value = [float(p) for p in parts] if len(parts) == 2 else float(value)
+            except ValueError:
+                raise ValueError(want) from None
         if isinstance(value, (list, tuple, np.ndarray)):
             if len(value) != 2:
-                raise ValueError(f"{name} must be a number or a (low, high) pair, got {value!r}")
+                raise ValueError(want)
             a, b = self.scalar(name, value[0]), self.scalar(name, value[1])
             if a > b:
                 raise ValueError(f"{name} range must have low <= high, got {value!r}")
             return (a, b)
+        if not is_number(value):
+            raise ValueError(want)
         v = self.scalar(name, value)
         return (v, v)
 
     def describe(self) -> str:
         unit = "rad" if self.angle else self.unit
-        return f"number or (low, high) in [{self.lo:.4g}, {self.hi:.4g}]" + (
-            f" {unit}" if unit else ""
-        )
+        pair = "(low, high) (`low,high` in --env-kwargs)"
+        return f"number or {pair} in [{self.lo:.4g}, {self.hi:.4g}]" + (f" {unit}" if unit else "")
 
 
 @dataclass(frozen=True)

@@ -34,6 +34,9 @@ class CourseConfig:
     corner_direction: int = 0  # +1 left, -1 right, 0 random
     pieces: tuple[Piece, ...] = ()  # kind "custom" (a preset's are filled in)
     layout: str = "iso3888-1"  # kind "lane_change": "iso3888-1" or "iso3888-2"
+    # ISO 3888-1's 3.5 m offset: "centreline" (between the right cone lines) or
+    # "near_edge" (Project Chrono's); ground.course_specs.OFFSET_READINGS
+    offset_reading: str = "centreline"
 
     def __post_init__(self) -> None:
         if self.kind not in (*COURSE_NAMES, "custom"):
@@ -51,7 +54,9 @@ class CourseConfig:
         if self.kind in ("corner", "open"):  # open ground draws (and ignores) a corner
             return corner_pieces(self.approach_length, self.corner_direction, self.exit_length)
         if self.kind == "lane_change":
-            return lane_change_pieces(layout or self.layout, vehicle.hull.overall_width)
+            return lane_change_pieces(
+                layout or self.layout, vehicle.hull.overall_width, self.offset_reading
+            )
         return self.pieces
 
 

@@ -9,7 +9,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
-from ..ground.course_specs import LAYOUTS
+from ..ground.course_specs import LAYOUTS, OFFSET_READINGS
 from ..physics.friction import MU_MAX
 from .choices import ACTION_MODES, STEERING
 from .parsers import Choice, Distances, Flag, Integer, Number, OrNone, Span
@@ -55,6 +55,16 @@ SETTINGS: tuple[Setting, ...] = (
         "layout",
         Choice(tuple(LAYOUTS)),
         "the double lane change's layout (`course='lane_change'`)",
+    ),
+    Setting(
+        "offset_reading",
+        "course",
+        "offset_reading",
+        Choice(OFFSET_READINGS),
+        "how ISO 3888-1's 3.5 m lane offset is measured: `'centreline'` between the entry"
+        " and offset lanes' right cone lines (3.61 m between lane centres), `'near_edge'`"
+        " from the entry lane's centreline to the offset lane's near edge (Project"
+        " Chrono's, 4.945 m); docs/courses.md",
     ),
     Setting(
         "approach_length",
@@ -247,6 +257,20 @@ SETTINGS: tuple[Setting, ...] = (
         "initial_heading",
         Span(-0.5, 0.5, angle=True),
         "start turned from the centreline, drawn per episode (the lane change: +-0.01 rad)",
+    ),
+    top_level(
+        "entry_speed_scatter",
+        Number(0.0, 0.5),
+        "the episode's pace and entry speed drawn uniform within +- this fraction of the"
+        " pace (option, grid value or draw); 0: none, no draw (the lane change: 0.0375,"
+        " ISO 3888's +-3 km/h at 80 km/h)",
+    ),
+    top_level(
+        "friction_scatter",
+        Number(0.0, 0.5),
+        "the episode's friction (road and low) scaled by a factor drawn uniform within"
+        " 1 +- this, about the condition's or the drawn mu; 0: none, no draw (the lane"
+        " change: 0.05)",
     ),
     top_level(
         "throttle_levels",

@@ -10,15 +10,20 @@ import numpy as np
 from gymnasium import spaces
 
 RENDER_MODES = ["rgb_array"]
-#: The kwargs ``CVRT-Course-v0`` and ``CVRT-LaneChange-v0`` add under the user's. In the
-#: lane change a driver lines up at the start within 0.15 m and 0.6 deg of the lane's
-#: centreline (assumed: with no spread, every episode of a condition would be one and
-#: the same, and a rate over them would mean nothing).
+#: The kwargs ``CVRT-Course-v0`` and ``CVRT-LaneChange-v0`` add under the user's: the
+#: lane change's run-to-run scatter of a real test (sources: docs/courses.md, "Run-to-run
+#: variation"). The start within 0.15 m and 0.6 deg of the entry lane's centreline
+#: (assumed: inside the entry lane's 0.235 m clearance each side for the 2.2 m hull).
+#: The pace and entry speed within +-3.75%: ISO 3888's +-3 km/h tolerance about its
+#: 80 km/h entry speed. The friction within +-5% of the condition's: assumed, the
+#: day-to-day drift of a dry test pad (ISO 3888 asks only for a dry, even surface).
 COURSE_KWARGS = {"course": "s_bend"}
 LANE_CHANGE_KWARGS = {
     "course": "lane_change",
-    "initial_offset": (-0.15, 0.15),
-    "initial_heading": (-0.01, 0.01),
+    "initial_offset": (-0.15, 0.15),  # [m]
+    "initial_heading": (-0.01, 0.01),  # [rad]
+    "entry_speed_scatter": 3.0 / 80.0,  # [-] ISO 3888's +-3 km/h at 80 km/h
+    "friction_scatter": 0.05,  # [-] assumed
 }
 #: Batch ``info`` entries that are not per-env quantities (the autoreset's).
 AUTORESET_KEYS = ("final_obs", "final_info")

@@ -189,23 +189,36 @@ PRESETS: dict[str, tuple[Piece, ...]] = {
 }
 
 #: Double lane change layouts: (section lengths [m] (lane, transition, lane,
-#: transition, lane), lane widths [m] as functions of the vehicle's overall width W,
-#: the offset lane's centre and the exit lane's centre left of the entry lane's [m]).
-#: ISO 3888-2 (obstacle avoidance), as the standard summarises it and Project Chrono
-#: implements it: the offset lane's near edge 1 m beyond the entry lane's far edge; the
-#: exit lane's right edge in line with the entry lane's. ISO 3888-1 (double lane change):
-#: the 3.5 m lateral offset taken between the entry and offset lanes' right-hand cone
-#: lines (Chrono measures it from the entry lane's centreline to the offset lane's near
-#: edge, which shifts the lane 1.3 m further; the standard's figure was not at hand);
-#: the exit lane's right edge in line with the entry lane's, as in ISO 3888-2.
+#: transition, lane), lane widths [m] as functions of the vehicle's overall width W and
+#: the offset reading, the offset lane's centre and the exit lane's centre left of the
+#: entry lane's [m]). ISO 3888-2 (obstacle avoidance), as the standard summarises it and
+#: Project Chrono implements it: the offset lane's near edge 1 m beyond the entry lane's
+#: far edge; the exit lane's right edge in line with the entry lane's. ISO 3888-1 (double
+#: lane change): its 3.5 m lateral offset read as :data:`OFFSET_READINGS` says; the exit
+#: lane's right edge in line with the entry lane's, as in ISO 3888-2.
+
+#: [m] ISO 3888-1's lateral offset of the offset lane (ISO 3888-1, as the standard's
+#: summaries and Project Chrono's ISO 3888-1 course give it).
+ISO3888_1_OFFSET = 3.5
+#: How ISO 3888-1's 3.5 m offset is measured (the standard's figure was not at hand to
+#: settle it): ``"centreline"`` (the default) between the entry and offset lanes'
+#: right-hand cone lines (the offset lane's centre 3.61 m left for W = 2.2 m);
+#: ``"near_edge"`` from the entry lane's centreline to the offset lane's near edge,
+#: Project Chrono's reading (centre 4.945 m left, 1.335 m further over).
+OFFSET_READINGS = ("centreline", "near_edge")
 
 
-def _iso3888_1(w: float) -> tuple:
+def _iso3888_1(w: float, reading: str = "centreline") -> tuple:
     wa, wb, wc = 1.1 * w + 0.25, 1.2 * w + 0.25, 1.3 * w + 0.25
-    return (15.0, 30.0, 25.0, 25.0, 15.0), (wa, wb, wc), -wa / 2 + 3.5 + wb / 2, (wc - wa) / 2
+    if reading == "near_edge":
+        ofs_b = ISO3888_1_OFFSET + wb / 2
+    else:
+        ofs_b = -wa / 2 + ISO3888_1_OFFSET + wb / 2
+    return (15.0, 30.0, 25.0, 25.0, 15.0), (wa, wb, wc), ofs_b, (wc - wa) / 2
 
 
-def _iso3888_2(w: float) -> tuple:
+def _iso3888_2(w: float, reading: str = "centreline") -> tuple:
+    # the offset reading is ISO 3888-1's: ISO 3888-2 gives its gap edge to edge
     wa, wb, wc = 1.1 * w + 0.25, w + 1.0, 3.0
     return (12.0, 13.5, 11.0, 12.5, 12.0), (wa, wb, wc), wa / 2 + 1.0 + wb / 2, (wc - wa) / 2
 
@@ -213,14 +226,22 @@ def _iso3888_2(w: float) -> tuple:
 LAYOUTS = {"iso3888-1": _iso3888_1, "iso3888-2": _iso3888_2}
 
 
-def lane_change_pieces(layout: str, vehicle_width: float) -> tuple[Piece, ...]:
+def lane_change_pieces(
+    layout: str, vehicle_width: float, offset_reading: str = "centreline"
+) -> tuple[Piece, ...]:
     """The pieces of a double lane change: a run-up, then lane, transition, offset lane,
     transition, exit lane; the lanes are gated (their cone lines are the edges), the
     transitions open ground (:data:`LANE_CHANGE_FIELD`). The reference path runs through
-    the lane centres with cosine transitions (:data:`~tracked_env.ground.OFFSET`)."""
+    the lane centres with cosine transitions (:data:`~tracked_env.ground.OFFSET`).
+    ``offset_reading``: ISO 3888-1's offset, one of :data:`OFFSET_READINGS`."""
     if layout not in LAYOUTS:
         raise ValueError(f"unknown lane change layout {layout!r}; choose from {list(LAYOUTS)}")
-    (la, lab, lb, lbc, lc), (wa, wb, wc), ofs_b, ofs_c = LAYOUTS[layout](vehicle_width)
+    if offset_reading not in OFFSET_READINGS:
+        raise ValueError(
+            f"unknown offset reading {offset_reading!r}; choose from {list(OFFSET_READINGS)}"
+        )
+    geometry = LAYOUTS[layout](vehicle_width, offset_reading)
+    (la, lab, lb, lbc, lc), (wa, wb, wc), ofs_b, ofs_c = geometry
     field = LANE_CHANGE_FIELD
     return (
         Piece("straight", length=LANE_CHANGE_APPROACH, left=field, right=field),

@@ -2,10 +2,11 @@
 vehicles that reset, and their settled start states.
 
 Each env has its own random generator and makes the same draws in the same order
-(the course's, :func:`tracked_env.ground.course_specs.draw_row`, then friction, pace and speed)
-whatever is overridden (radius, angle, direction, friction, pace, speed), so options never
-shift the random stream of later episodes. The draws are per env (one generator
-each); everything built from them is vectorised over the resetting vehicles.
+(the course's, :func:`tracked_env.ground.course_specs.draw_row`, then friction, pace,
+speed, start offset and heading, then the scatter of pace and friction) whatever is
+overridden, so options never shift the random stream of later episodes. The draws are
+per env (one generator each); everything built from them is vectorised over the
+resetting vehicles.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from ..ground.course_specs import draw_row
 from ..ground.friction_scenarios import draw_friction
 from ..physics import FrictionMap, VehicleParams, settled_state
 from ..physics import layout as L
+from ..physics.friction import MU_MAX
 from .actions import gear_arrays
 
 
@@ -82,11 +84,18 @@ def sample_episode(
             speed = target
         else:
             speed = float(rng.uniform(*cfg.initial_speed))
-        targets.append(target)
-        speeds.append(speed if opts.initial_speed is None else opts.initial_speed)
         # drawn only where the range is one (the corner's stream is as before)
         offsets.append(_draw(rng, cfg.initial_offset))
         headings.append(_draw(rng, cfg.initial_heading))
+        # a test's run-to-run scatter, last and only where set (other streams as before)
+        follows = cfg.initial_speed is None and opts.initial_speed is None
+        if cfg.entry_speed_scatter > 0:
+            target *= 1.0 + cfg.entry_speed_scatter * float(rng.uniform(-1.0, 1.0))
+            speed = target if follows else speed
+        if cfg.friction_scatter > 0:
+            draws[-1] = scattered(draws[-1], 1.0 + cfg.friction_scatter * rng.uniform(-1.0, 1.0))
+        targets.append(target)
+        speeds.append(speed if opts.initial_speed is None else opts.initial_speed)
         fcfgs.append(fcfg)
         fmaps.append(fr if isinstance(fr, FrictionMap) else None)
     courses = np.array(rows, dtype=np.float64).reshape(-1, C.NCOURSE)
@@ -97,6 +106,14 @@ def sample_episode(
         courses, target, speed, gear, throttle, draws, fcfgs, fmaps,
         np.array(offsets, dtype=np.float64), np.array(headings, dtype=np.float64),
     )  # fmt: skip
+
+
+def scattered(draw: dict, factor: float) -> dict:
+    """A friction draw (:func:`~tracked_env.ground.friction_scenarios.draw_friction`'s)
+    with its road and low friction times ``factor``, within [0, MU_MAX]."""
+    mu = float(np.clip(draw["mu"] * factor, 0.0, MU_MAX))
+    low = float(np.clip(draw["low_mu"] * factor, 0.0, MU_MAX))
+    return {**draw, "mu": mu, "low_mu": low}
 
 
 def _draw(rng: np.random.Generator, span: tuple[float, float]) -> float:
