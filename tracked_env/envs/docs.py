@@ -37,6 +37,9 @@ leaving the road, and through a lane change's gates without striking a cone.
 - `CVRT-LaneChange-v0`: the double lane change of ISO 3888-1 (`layout="iso3888-1"`) or
   ISO 3888-2 (`"iso3888-2"`): lanes between cones whose widths scale with the
   vehicle's overall width; the footprint leaving a lane's cone lines is a cone strike.
+  Each episode scatters its start, pace and friction about the condition's as a real
+  test's runs differ (`entry_speed_scatter`, `friction_scatter`, `initial_offset`,
+  `initial_heading`; docs/courses.md, "Run-to-run variation").
 
 `action_mode="gear"` gives any id the gear controls below.
 
@@ -127,5 +130,6 @@ all N vehicles in one kernel call; autoreset same-step by default, next-step wit
 - v0: initial version; courses as data, `CVRT-Course-v0` and `CVRT-LaneChange-v0`,
   cone strikes and `action_mode` added with the corner's episodes unchanged; the
   gear controls' `steering` (`"variable"`, `steer_levels`, `steer_authority`) added
-  with the fixed steer's episodes unchanged.
+  with the fixed steer's episodes unchanged; the lane change's run-to-run scatter
+  and `offset_reading` added (its episodes changed; every other env's are unchanged).
 """
