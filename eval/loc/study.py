@@ -55,7 +55,8 @@ def driver_env(spec: str, env: str | None, env_kwargs: dict) -> tuple[str, dict]
     - ``path`` (tracks) and ``gear`` (gear controls): ``--env`` in the driver's action
       mode, by default ``CVRT-Corner-v0`` and ``CVRT-CornerGear-v0``. An env in tracks
       mode is made in gear mode for the gear driver (``action_mode="gear"`` added to its
-      kwargs, which every env id takes); a path driver on a gear env is refused.
+      kwargs, which every env id takes, so gear-only kwargs such as ``steering`` are
+      taken); a path driver on a gear env is refused.
     - ``random`` (either mode): ``--env``, by default ``CVRT-Corner-v0``.
     """
     s = parse_spec(spec)
@@ -72,9 +73,7 @@ def driver_env(spec: str, env: str | None, env_kwargs: dict) -> tuple[str, dict]
         env_id = env or DEFAULT_ENV[want or "tracks"]
     if want is None:
         return env_id, dict(env_kwargs)
-    e = make_env(env_id, env_kwargs)
-    mode = e.unwrapped.cfg.action_mode
-    e.close()
+    mode = env_action_mode(env_id, env_kwargs)
     if mode == want:
         return env_id, dict(env_kwargs)
     if want == "gear" and "action_mode" not in env_kwargs:
@@ -84,6 +83,18 @@ def driver_env(spec: str, env: str | None, env_kwargs: dict) -> tuple[str, dict]
         f"{env_kwargs} is in {mode!r} mode (the gear driver runs on any env in gear mode, "
         f"the path driver on any in tracks mode)"
     )
+
+
+def env_action_mode(env_id: str, env_kwargs: dict) -> str:
+    """The action mode ``env_id`` made with ``env_kwargs`` has: the ``action_mode`` kwarg's,
+    else the id's own, probed without the kwargs (no other kwarg changes the mode, and a
+    gear-only one such as ``steering`` is refused by the id's tracks mode)."""
+    if "action_mode" in env_kwargs:
+        return env_kwargs["action_mode"]
+    e = make_env(env_id, {})
+    mode = e.unwrapped.cfg.action_mode
+    e.close()
+    return mode
 
 
 def model_digest(spec: str) -> dict:

@@ -12,7 +12,7 @@ import pytest
 
 import tracked_env  # noqa: F401  (registers the ids)
 from eval.loc.cli import main
-from eval.loc.study import driver_env
+from eval.loc.study import driver_env, prepare_drivers
 from tracked_env.envs import CornerEnv, CornerGearEnv, CornerGearVectorEnv, CornerVectorEnv
 
 ANY_MODE = "TestAnyMode-v0"
@@ -89,3 +89,26 @@ def test_a_shipped_policy_drives_another_env_in_its_own_action_mode():
         {"action_mode": "gear"},
     )
     assert driver_env("ppo:gear", None, {}) == ("CVRT-CornerGear-v0", {})
+
+
+@pytest.mark.parametrize("tool", ["eval.loc", "eval.envelope"])
+def test_a_gear_only_kwarg_on_a_tracks_env_is_taken_in_gear_mode(tool, tmp_path):
+    """``--driver gear --env CVRT-LaneChange-v0 --env-kwargs steering=variable``: the env is
+    made in gear mode by the tool itself, so the gear-only ``steering`` is taken, in
+    eval.loc and eval.envelope alike (they share the driver's env)."""
+    import importlib
+
+    cli = importlib.import_module(f"{tool}.cli")
+    kw = {"steering": "variable"}
+    assert driver_env("gear", "CVRT-LaneChange-v0", kw) == (
+        "CVRT-LaneChange-v0",
+        {**kw, "action_mode": "gear"},
+    )
+    argv = ["--driver", "gear", "--env", "CVRT-LaneChange-v0", "--env-kwargs", "steering=variable"]
+    argv += ["--grid", "friction=0.8"] if tool == "eval.loc" else ["--speeds", "4:8"]
+    plan = cli.check(cli.build_parser().parse_args([*argv, "--out", str(tmp_path / "out")]))
+    (d,) = plan.drivers
+    assert (d.env_id, d.env_kwargs) == ("CVRT-LaneChange-v0", {**kw, "action_mode": "gear"})
+    assert (d.cfg.action_mode, d.cfg.steering) == ("gear", "variable")
+    with pytest.raises(ValueError, match="gear actions only"):  # the path driver: refused
+        prepare_drivers(["path"], "CVRT-LaneChange-v0", kw)
