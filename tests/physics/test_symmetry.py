@@ -7,7 +7,8 @@ solution to a solution with y, v, and the angles and rates about x and z (roll, 
 p, r) negated and x, z, pitch, u, w, q unchanged; derived quantities follow: side slip
 atan2(v, u) and lateral acceleration negate, speed and station loads (side swapped)
 do not. The kernel evaluates the two sides in a fixed order, so the reflection holds
-to rounding only: the tolerance is 1e-9 of each history's largest magnitude.
+to rounding only: the tolerance is 1e-9 of each history's largest magnitude. A
+symmetric state stays symmetric exactly: straight running stays straight.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import pytest
 
 from tracked_env.physics import FrictionMap, VehicleBatch, VehicleParams, paper_model
 from tracked_env.physics import layout as L
-from tracked_env.physics.simulator import contact_forces, derivative
+from tracked_env.physics.simulator import contact_forces, derivative, settled_state
 
 from .cases import PAPER_MUS
 from .numpy_twin import draws
@@ -115,3 +116,57 @@ def test_derivative_with_limits_mirrors():
         np.testing.assert_allclose(
             fb["station"], fa["station"].reshape(2, 5)[::-1].ravel(), atol=TOL * big
         )
+
+
+LATERAL = [L.Y, L.PHI, L.PSI, L.V, L.P, L.R]  # the state's odd part under y -> -y
+
+
+@pytest.mark.parametrize("params", [VehicleParams(), paper_model()], ids=["limits", "paper"])
+@pytest.mark.parametrize("start", [0.0, 3.0, 6.0])
+def test_straight_running_stays_straight(params, start):
+    """Equal belt commands (6 m/s) on uniform mu 0.84 from rest, 3 or 6 m/s: the hull
+    runs straight, every lateral component within 1e-9 (rad, m, m/s, rad/s) of zero for
+    6 s. Each side's loads are summed on their own before they are added, so they cancel
+    exactly; one running sum over both sides left a rounding seed that grew to a yaw of
+    8e-3 rad from rest (the substep's lateral growth, test below)."""
+    batch = VehicleBatch(1, params, FrictionMap.uniform(0.84), control_dt=0.1)
+    batch.reset(0, settled_state(start, params=params))
+    worst = 0.0
+    for _ in range(60):
+        batch.step(np.array([[6.0, 6.0]]))
+        worst = max(worst, np.abs(batch.states[0, LATERAL]).max())
+    assert worst <= TOL
+    assert batch.states[0, L.U] > 5.0  # it did accelerate (not trivially at rest)
+
+
+def _lateral_eigenvalues(state, command, params, mu):
+    """Eigenvalues of the rhs's Jacobian in the lateral subspace (central differences)."""
+    jac = np.empty((len(LATERAL), len(LATERAL)))
+    for j, ix in enumerate(LATERAL):
+        up, down = state.copy(), state.copy()
+        up[ix] += 1e-8
+        down[ix] -= 1e-8
+        d = derivative(up, command, params, mu)[0] - derivative(down, command, params, mu)[0]
+        jac[:, j] = d[LATERAL] / 2e-8
+    return np.linalg.eigvals(jac)
+
+
+def test_straight_running_is_directionally_stable():
+    """The model has no directional instability under traction: linearised about the
+    straight run from rest at 2.8 s (mu 0.84, belts 5.5 m/s, 2% track slip, where the
+    rounding seed grew fastest), the lateral subspace (y, roll, yaw, v, p, r) has two
+    neutral modes (y and yaw: the road is the same everywhere) and four that decay, the
+    slowest the roll mode at -1.5 /s. So the seed's growth was numerical, not physical
+    (docs/physics.md, "Straight running")."""
+    params = VehicleParams()
+    batch = VehicleBatch(1, params, FrictionMap.uniform(0.84), control_dt=0.1)
+    batch.reset(0, settled_state(0.0, params=params))
+    for _ in range(28):
+        batch.step(np.array([[6.0, 6.0]]))
+    state = batch.states[0].copy()
+    state[LATERAL] = 0.0  # straight running (exactly so since the sides cancel exactly)
+    eig = _lateral_eigenvalues(state, np.array([6.0, 6.0]), params, 0.84)
+    neutral = np.abs(eig) < 1e-6
+    assert neutral.sum() == 2
+    assert eig[~neutral].real.max() < -1.0
+    assert eig[~neutral].real.min() < -100.0  # the lateral friction: a stiff damper

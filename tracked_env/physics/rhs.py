@@ -57,6 +57,17 @@ from .track_links import link_sliding_line, track_load
 
 
 @njit(cache=True)
+def both_sides(left, right, gravity):
+    """The hull's loads: the two sides' :class:`.rigid_body.HullLoads` added, then the
+    weight ``gravity`` [N] (world z) to the force."""
+    return HullLoads(
+        left.fx + right.fx, left.fy + right.fy, (left.fz + right.fz) + gravity,
+        left.mx + right.mx, left.my + right.my, left.mz + right.mz,
+        left.hx + right.hx, left.hy + right.hy,
+    )  # fmt: skip
+
+
+@njit(cache=True)
 def rhs(y, cmd, mu, params, geo, dy, aux, jsum, want_jac):
     """Time derivative ``dy`` (NX,) of state ``y`` under belt commands ``cmd`` (2,) [m/s]:
     :func:`rhs_with_attitude` at the attitude of ``y``."""
@@ -88,9 +99,14 @@ def rhs_with_attitude(y, att, cmd, mu, params, geo, dy, aux, jsum, want_jac):
     ww = world_from_body(rot, y[P], y[Q], y[R])  # angular velocity, world
     zc = y[Z]
     cz = -zc  # contact points lie on the ground: z offset from the CoM
-    load = HullLoads(0.0, 0.0, -hull.mass * hull.gravity, 0.0, 0.0, 0.0, 0.0, 0.0)  # gravity
+    # each side's loads are summed on their own, from zero, and only then added: the
+    # right's sums are the left's mirrored bit for bit, so a mirror-symmetric state has
+    # exactly zero side force, roll and yaw moment (one running sum over both sides
+    # rounded them apart, a seed the integrator grew into a yaw from rest)
+    left = HullLoads(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     for side in range(2):
         ys = 0.5 * susp.track_width if side == 0 else -0.5 * susp.track_width
+        load = HullLoads(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         belt = y[BELT_L + side]
         s0 = side * STATIONS_PER_SIDE
 
@@ -161,6 +177,9 @@ def rhs_with_attitude(y, att, cmd, mu, params, geo, dy, aux, jsum, want_jac):
                 jsum[side, JSUM_RUN + 3 * c + 2] = dyy
         aux[AUX_UT_L + side] = ut0  # links are symmetric about xl = 0
         aux[AUX_MU_L + side] = mu_sum / n_links
+        if side == 0:
+            left = load
+    load = both_sides(left, load, -hull.mass * hull.gravity)  # and gravity
 
     # [P] Sec. 2.1: the hull's Newton-Euler equations under the loads in body axes, and
     # its kinematics
