@@ -8,7 +8,10 @@ steps, so ``sim_time`` is step x ``control_dt`` where it was a running sum of
 ``control_dt`` (7.19999999999999 after 72 steps, now 7.2). :func:`assert_same_episode`
 checks ``sim_time`` against the step count instead, and lets the reward differ only
 where ``sim_time`` enters it: the ``late`` term, charged on the finishing step alone,
-by float noise. Everything else, observations first, is still compared to the bit."""
+by float noise. Everything else, observations first, is still compared to the bit.
+Re-recorded once since, for the physics' side-by-side load sums (docs/physics.md,
+"Straight running"): observations moved by 1e-9 at most, except in two gear-driver
+episodes where a gear decision flipped (5e-3 m, one step longer)."""
 
 from __future__ import annotations
 
