@@ -18,7 +18,7 @@ from .course_specs import (
     lane_change_pieces,
     parse_pieces,
 )
-from .edges import cone_strikes, departed, off_road
+from .edges import MAX_GATES, cone_clearance, cone_strikes, departed, gate_at, off_road
 from .friction_scenarios import (
     MAP_MARGIN,
     FrictionSettings,
@@ -35,6 +35,7 @@ __all__ = [
     "LANE_CHANGE_APPROACH",
     "LANE_CHANGE_FIELD",
     "LAYOUTS",
+    "MAX_GATES",
     "MAP_MARGIN",
     "PRESETS",
     "Piece",
@@ -42,6 +43,7 @@ __all__ = [
     "centreline",
     "centreline_bounds",
     "check_memory",
+    "cone_clearance",
     "cone_strikes",
     "corner_pieces",
     "corners_of",
@@ -54,6 +56,7 @@ __all__ = [
     "edges_at",
     "friction_map",
     "friction_maps",
+    "gate_at",
     "half_span",
     "half_spans",
     "lane_change_pieces",

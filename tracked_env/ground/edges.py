@@ -1,5 +1,9 @@
 """Where a course's edges are crossed: road departure of a point on the road's pieces, and
-cone strikes of a vehicle's footprint in gated sections. Metres, radians."""
+cone strikes of a vehicle's footprint in gated sections, with the footprint's signed
+clearance [m] to their cone lines (negative: the depth of a strike). Metres, radians.
+
+A gated section (a gate) is a run of consecutive gated pieces; a row holds at most
+:data:`MAX_GATES`, numbered 0, 1, ... along the course."""
 
 from __future__ import annotations
 
@@ -7,9 +11,7 @@ import math
 
 from numba import njit
 
-from .course_row import (
-    LENGTH,
-)
+from .course_row import GATE, HEADER, LEFT, LEN, LENGTH, MAX_PIECES, NPIECE, NPIECES, RIGHT, S0
 from .projection import edges_at, project
 
 
@@ -42,6 +44,59 @@ def cone_strikes(courses, x, y, yaw, half_length, half_width, out):
             if gated and 0.0 <= s < c[LENGTH] and (e > left or e < -right):
                 hit = True
         out[b] = hit
+
+
+#: Gated sections a course row can hold: runs of gated pieces, an ungated one between two.
+MAX_GATES = (MAX_PIECES + 1) // 2
+
+
+@njit(cache=True)
+def gate_at(c, s):
+    """(left, right, gate) at progress ``s``: the edge distances [m] of the piece there
+    (the piece :func:`~tracked_env.ground.edges_at` picks) and the number of its gated
+    section, -1 on an ungated piece."""
+    n = int(c[NPIECES])
+    gate, before = -1, False
+    for p in range(n):
+        o = HEADER + p * NPIECE
+        gated = c[o + GATE] > 0.0
+        if gated and not before:
+            gate += 1
+        before = gated
+        if s < c[o + S0] + c[o + LEN] or p == n - 1:
+            return c[o + LEFT], c[o + RIGHT], gate if gated else -1
+    return 0.0, 0.0, -1  # unreachable: a course has a piece
+
+
+@njit(cache=True)
+def cone_clearance(courses, x, y, yaw, half_length, half_width, out, per_gate):
+    """The signed clearance [m] of each vehicle's footprint (the rectangle of
+    :func:`cone_strikes`, its corners projected as there) to the cone lines of the gated
+    sections its corners are in: per corner, the lesser of ``left - e`` and ``e + right``;
+    ``per_gate`` (N, MAX_GATES) the least over the corners in each gate, ``out`` (N,) the
+    least over the gates, NaN where no corner is in one. Negative: a cone struck, by that
+    depth (``out < 0`` exactly where :func:`cone_strikes` is True). The corners are the
+    footprint's nearest points to a straight cone line; beside a curved one they stand
+    for the footprint as the strike rule has them."""
+    for b in range(courses.shape[0]):
+        c = courses[b]
+        cy, sy = math.cos(yaw[b]), math.sin(yaw[b])
+        per_gate[b, :] = math.nan
+        least = math.nan
+        for corner in range(4):
+            a = half_length if corner < 2 else -half_length
+            w = half_width if corner % 2 == 0 else -half_width
+            px = x[b] + cy * a - sy * w
+            py = y[b] + sy * a + cy * w
+            s, e, _, _ = project(c, px, py)
+            left, right, gate = gate_at(c, s)
+            if gate >= 0 and 0.0 <= s < c[LENGTH]:
+                m = min(left - e, e + right)
+                if not m >= per_gate[b, gate]:  # NaN: the gate's first corner
+                    per_gate[b, gate] = m
+                if not m >= least:
+                    least = m
+        out[b] = least
 
 
 @njit(cache=True)

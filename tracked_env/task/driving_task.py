@@ -22,9 +22,10 @@ from ..physics import layout as L
 from .actions import command, steer_fractions
 from .course_position import locate_on_course
 from .episode import Settler, sample_episode
-from .gates import cone_strikes, road_departures
+from .gates import cone_margins, road_departures
 from .info import InfoBlocks, info_blocks
 from .loss_of_control import loss_of_control
+from .margins import Margins, step_margins
 from .observation import ObsPlan, observation_rows
 from .outcome import judge_step
 from .reward import reward_terms
@@ -112,7 +113,8 @@ class DrivingTask:
         where = locate_on_course(ep.courses, self.batch.states, self.preview, self.open)
         departed = None if self.open else road_departures(ep.courses, where)
         loc = loss_of_control(self.batch.states, out, None, cfg.events, None, departed)
-        strike = cone_strikes(ep.courses, self.batch.states, cfg.vehicle) if self.gated else None
+        cone = cone_margins(ep.courses, self.batch.states, cfg.vehicle) if self.gated else None
+        strike = None if cone is None else cone.strike
         end = judge_step(loc, ep.had_loss, where.progress, ep.courses, cfg, strike, ep.had_strike)
         late = self.batch.sim_time - C.course_length(ep.courses) / ep.target_speed
         terms = reward_terms(
@@ -125,8 +127,13 @@ class DrivingTask:
             cfg,
             end.first_strike,
         )
+        margins = Margins(*(getattr(ep, f) for f in Margins._fields))
+        margins = step_margins(
+            margins, where.lateral_error, self.batch.states, out, cone, cfg.events
+        )
         self.state = ep._replace(
             **where._asdict(),
+            **margins._asdict(),
             gear=ep.gear if cmd.gear is None else cmd.gear,
             steer=ep.steer if cmd.steer is None else cmd.steer,
             throttle=ep.throttle if cmd.throttle is None else cmd.throttle,
@@ -154,7 +161,8 @@ class DrivingTask:
 
     def _info(self) -> InfoBlocks:
         b = self.batch
-        return info_blocks(b.states, b.outputs, b.sim_time, self.state, self.controls)
+        limit = self.cfg.events.spin_out_side_slip
+        return info_blocks(b.states, b.outputs, b.sim_time, self.state, self.controls, limit)
 
     def episode(self, i: int) -> dict:
         """Vehicle ``i``'s episode conditions (course geometry, friction scenario)."""

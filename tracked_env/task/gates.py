@@ -1,8 +1,11 @@
 """Where a course's edges are crossed: road departure of the centre of mass on the
-road's pieces, and cone strikes of the footprint in gated sections (the lane change).
-Vectorised over the batch; the geometry is :mod:`tracked_env.ground`'s."""
+road's pieces, and cone strikes of the footprint in gated sections (the lane change),
+with the footprint's signed clearance [m] to their cone lines. Vectorised over the
+batch; the geometry is :mod:`tracked_env.ground`'s."""
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 
@@ -10,6 +13,14 @@ from .. import ground as C
 from ..physics import VehicleParams
 from ..physics import layout as L
 from .course_position import CoursePosition
+
+
+class ConeMargins(NamedTuple):
+    """The footprint against the cone lines after a step, N vehicles."""
+
+    strike: np.ndarray  # (N,) bool: a corner outside a gated section's cone lines
+    clearance: np.ndarray  # (N,) [m] signed, least over the gates; NaN: in none
+    per_gate: np.ndarray  # (N, MAX_GATES) [m] signed, each gate's; NaN: not in it
 
 
 def road_departures(courses: np.ndarray, where: CoursePosition) -> np.ndarray:
@@ -32,3 +43,16 @@ def cone_strikes(courses: np.ndarray, states: np.ndarray, vehicle: VehicleParams
     x, y, yaw = states[:, L.X].copy(), states[:, L.Y].copy(), states[:, L.PSI].copy()
     C.cone_strikes(courses, x, y, yaw, 0.5 * h.overall_length, 0.5 * h.overall_width, out)
     return out
+
+
+def cone_margins(courses: np.ndarray, states: np.ndarray, vehicle: VehicleParams) -> ConeMargins:
+    """The footprint of :func:`cone_strikes` against the cone lines: its signed clearance
+    (:func:`tracked_env.ground.cone_clearance`) and the strikes, where it is negative
+    (the same as :func:`cone_strikes`)."""
+    n = courses.shape[0]
+    clearance, per_gate = np.empty(n), np.empty((n, C.MAX_GATES))
+    h = vehicle.hull
+    x, y, yaw = states[:, L.X].copy(), states[:, L.Y].copy(), states[:, L.PSI].copy()
+    hl, hw = 0.5 * h.overall_length, 0.5 * h.overall_width
+    C.cone_clearance(courses, x, y, yaw, hl, hw, clearance, per_gate)
+    return ConeMargins(clearance < 0.0, clearance, per_gate)

@@ -5,7 +5,8 @@ Names and shapes as docs/environments.md, "info", lists them, and with the gear 
 engaged ``gear`` (1..7), ``steer`` (+1 left, 0, -1 right) and ``throttle`` (fraction of
 the gear's top speed), as the observation has them. :func:`info_blocks` computes the
 entries once: the float ones, scalars and (k,) arrays, as one block that a kernel
-fills, the others (kinds, flags, the gear controls) as columns of the episode state.
+fills, the others (kinds, flags, the margins, the gear controls) as columns of the
+episode state (or computed from them).
 :meth:`InfoBlocks.arrays` gives the batch's dict of arrays (the vector env),
 :meth:`InfoBlocks.row` one vehicle's dict of Python scalars (the single env), the same
 values either way.
@@ -13,12 +14,14 @@ values either way.
 
 from __future__ import annotations
 
+import math
 from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit
 
 from ..physics import layout as L
+from .margins import rms_lateral_error
 from .reward import REWARD_TERMS
 from .state import EpisodeState
 
@@ -45,6 +48,13 @@ VECTORS = (
     ("station_forces", True, L.STATION_FORCES),
     ("friction_under_tracks", True, L.TRACK_MU),
 )
+#: The episode's running margins (margins.py), after ``cost``: the cone clearance [m]
+#: (least, and each gate's (MAX_GATES,)), the lateral error's peak and RMS [m], the peak
+#: |side slip| [rad] and its ratio to ``spin_out_side_slip``.
+MARGINS = (
+    "cone_clearance", "gate_clearance", "peak_lateral_error", "rms_lateral_error",
+    "peak_side_slip", "side_slip_ratio",
+)  # fmt: skip
 #: The entries' order in ``info`` (docs/environments.md's); the gear controls come before the
 #: reward terms.
 ORDER = (
@@ -52,6 +62,7 @@ ORDER = (
     "lat_accel", "track_speed", "track_slip", "station_forces", "friction_under_tracks",
     "progress", "lateral_error", "sim_time", "target_speed", "mean_speed",
     "loss_of_control", "cone_strike", "failure", "is_success", "cost",
+    *MARGINS,
 )  # fmt: skip
 CONTROLS = ("gear", "steer", "throttle")
 
@@ -129,7 +140,7 @@ class InfoBlocks(NamedTuple):
         out = self.template.copy()
         out.update(zip(FLOATS, col[: len(FLOATS)].tolist(), strict=True))
         out.update((k, col[rows]) for k, rows in VECTOR_ROWS)
-        out.update((k, v.item(i)) for k, v in self.columns.items())
+        out.update((k, v.item(i) if v.ndim == 1 else v[i].copy()) for k, v in self.columns.items())
         return out
 
 
@@ -147,9 +158,11 @@ def info_blocks(
     sim_time: np.ndarray,
     ep: EpisodeState,
     controls: bool = False,
+    side_slip_limit: float = math.nan,
 ) -> InfoBlocks:
     """The ``info`` entries of N vehicles; ``controls`` (the gear action mode) adds
-    ``gear``, ``steer`` and ``throttle``."""
+    ``gear``, ``steer`` and ``throttle``; ``side_slip_limit`` [rad] is the spin-out
+    threshold that ``side_slip_ratio`` divides by."""
     s, o = states, outputs
     lost = ep.loss_of_control != None  # noqa: E711 (object array of str/None)
     block = np.empty((BLOCK_ROWS, s.shape[0]))
@@ -162,6 +175,12 @@ def info_blocks(
         "cone_strike": ep.cone_strike,
         "failure": failures(ep, lost),
         "is_success": ep.is_success,
+        "cone_clearance": ep.cone_clearance,
+        "gate_clearance": ep.gate_clearance,
+        "peak_lateral_error": ep.peak_lateral_error,
+        "rms_lateral_error": rms_lateral_error(ep),
+        "peak_side_slip": ep.peak_side_slip,
+        "side_slip_ratio": ep.peak_side_slip / side_slip_limit,
     }
     if controls:
         columns.update(gear=ep.gear, steer=ep.steer, throttle=ep.throttle)
@@ -174,10 +193,12 @@ def batch_info(
     sim_time: np.ndarray,
     ep: EpisodeState,
     controls: bool = False,
+    side_slip_limit: float = math.nan,
 ) -> dict[str, np.ndarray]:
     """The ``info`` entries of N vehicles: fresh arrays, leading axis N; ``controls``
-    (the gear action mode) adds ``gear``, ``steer`` and ``throttle``."""
-    return info_blocks(states, outputs, sim_time, ep, controls).arrays()
+    (the gear action mode) adds ``gear``, ``steer`` and ``throttle``; ``side_slip_limit``
+    [rad]: as :func:`info_blocks`'s."""
+    return info_blocks(states, outputs, sim_time, ep, controls, side_slip_limit).arrays()
 
 
 @njit(cache=True, error_model="numpy")  # x / 0 is inf or NaN, as in NumPy

@@ -15,6 +15,7 @@ import numpy as np
 
 from .. import ground as C
 from .course_position import CoursePosition
+from .margins import fresh_margins
 from .reward import RewardTerms
 
 
@@ -35,6 +36,13 @@ class EpisodeState(NamedTuple):
     cone_strike: np.ndarray  # (N,) bool: the footprint left a gate's cone lines this step
     had_strike: np.ndarray  # (N,) bool: a cone struck at some step of this episode
     is_success: np.ndarray  # (N,) bool: reached the end, never out of control, no cone hit
+    # the running margins (margins.py's Margins, its fields in its order)
+    cone_clearance: np.ndarray  # (N,) [m] least signed clearance to a gate's cone lines
+    gate_clearance: np.ndarray  # (N, MAX_GATES) [m] each gate's; NaN: not reached
+    peak_lateral_error: np.ndarray  # (N,) [m] max |lateral error| over the steps
+    lateral_error_sq: np.ndarray  # (N,) [m^2] sum of the steps' squared lateral errors
+    steps: np.ndarray  # (N,) int control steps taken
+    peak_side_slip: np.ndarray  # (N,) [rad] max substep |side slip| above the minimum speed
     reward: RewardTerms  # the last step's reward terms, each (N,)
     friction: np.ndarray  # (N,) object: the episode's friction description (dict)
 
@@ -67,7 +75,7 @@ def episode_start(
     steer_dtype: type,
 ) -> EpisodeState:
     """The state of k new episodes at ``where`` on ``courses``: steer zero (of
-    ``steer_dtype``), nothing lost or struck yet, the reward terms zero."""
+    ``steer_dtype``), nothing lost or struck yet, no margin recorded, the reward terms zero."""
     k = len(target_speed)
     return EpisodeState(
         courses=courses,
@@ -81,6 +89,7 @@ def episode_start(
         cone_strike=np.zeros(k, dtype=bool),
         had_strike=np.zeros(k, dtype=bool),
         is_success=np.zeros(k, dtype=bool),
+        **fresh_margins(k)._asdict(),
         reward=RewardTerms.zeros(k),
         friction=friction,
     )
