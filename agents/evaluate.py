@@ -17,7 +17,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode
 
 from .drivers import load_driver
-from .outcomes import EpisodeOutcome, limit_speed, summarise
+from .outcomes import EpisodeOutcome, final_margins, limit_speed, summarise
 from .random_driver import RandomDriver
 
 
@@ -88,6 +88,7 @@ def run_jobs(
     lost = np.zeros(n, dtype=bool)  # the slot's episode has lost control
     struck = np.zeros(n, dtype=bool)  # the slot's episode has struck a cone
     first_loss = np.full(n, None, dtype=object)
+    first_failure = np.full(n, None, dtype=object)  # a LOC kind or "cone_strike"
     pace = np.full(n, math.nan)
     limit = np.full(n, math.nan)
     gravity = env.cfg.vehicle.hull.gravity
@@ -119,6 +120,7 @@ def run_jobs(
         lost[use] = False
         struck[use] = False
         first_loss[use] = None
+        first_failure[use] = None
         pace[use] = info["target_speed"][use]
         for i in take:
             limit[i] = limit_speed(_episode(env, int(i)), gravity)
@@ -148,6 +150,9 @@ def run_jobs(
             if new_loss.any():
                 first_loss[new_loss] = loc[new_loss]
                 lost |= new_loss
+            failure = info["failure"]  # a loss of control first on a tie
+            new_failure = live & (first_failure == None) & (failure != None)  # noqa: E711
+            first_failure[new_failure] = failure[new_failure]
             strike = info.get("cone_strike")  # only envs with gated sections have it
             if strike is not None:
                 struck |= live & np.asarray(strike, dtype=bool)
@@ -172,6 +177,8 @@ def run_jobs(
                     cone_strike=bool(struck[i]),
                     target_speed=float(pace[i]),
                     limit_speed=float(limit[i]),
+                    first_failure=first_failure[i],
+                    **final_margins(info, i),
                 )
                 if on_outcome is not None:
                     on_outcome(j, outcomes[j])

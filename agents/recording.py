@@ -21,7 +21,6 @@ from __future__ import annotations
 import dataclasses
 import io
 import json
-import math
 import re
 from pathlib import Path
 
@@ -89,11 +88,7 @@ def load_episode(json_path: Path) -> dict:
     doc = json.loads(Path(json_path).read_text())
     with np.load(Path(json_path).with_suffix(".npz")) as z:
         doc["arrays"] = {k: z[k] for k in z.files}
-    fields = {
-        k: (math.nan if v is None and k in ("target_speed", "limit_speed") else v)
-        for k, v in doc["outcome"].items()
-    }
-    doc["result"] = EpisodeOutcome(**fields)
+    doc["result"] = EpisodeOutcome.from_dict(doc["outcome"])
     return doc
 
 

@@ -45,6 +45,14 @@ INFO_SHAPES = {
     "failure": None,  # a loss-of-control kind, "cone_strike", or None
     "is_success": None,  # bool
     "cost": (),
+    # the running margins: the cone clearance is +inf until a gate is reached (checked
+    # in check_info), the others finite
+    "cone_clearance": None,  # float [m]
+    "gate_clearance": None,  # (MAX_GATES,) float [m]
+    "peak_lateral_error": (),
+    "rms_lateral_error": (),
+    "peak_side_slip": (),
+    "side_slip_ratio": (),
 }
 #: The gear env's ``info`` adds its controls (docs/environments.md, "info"), with their types.
 GEAR_INFO = {"gear": int, "steer": int, "throttle": float}

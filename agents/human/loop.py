@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import gymnasium as gym
 import numpy as np
 
-from agents.outcomes import EpisodeOutcome, limit_speed
+from agents.outcomes import EpisodeOutcome, final_margins, limit_speed
 from tracked_env.envs.rendering import Renderer
 
 from .controls import apply, make_controls
@@ -49,6 +49,7 @@ class Quit(Exception):
 def _outcome(seed, infos, truncated, gravity, episode) -> EpisodeOutcome:
     last = infos[-1]
     loc = next((i["loss_of_control"] for i in infos if i["loss_of_control"] is not None), None)
+    first = next((i["failure"] for i in infos if i["failure"] is not None), None)
     t, s = float(last["sim_time"]), float(last["progress"])
     return EpisodeOutcome(
         seed=seed,
@@ -63,6 +64,8 @@ def _outcome(seed, infos, truncated, gravity, episode) -> EpisodeOutcome:
         cone_strike=any(bool(i.get("cone_strike", False)) for i in infos),
         target_speed=float(infos[0]["target_speed"]),
         limit_speed=limit_speed(episode, gravity),
+        first_failure=first,
+        **final_margins(last, None),
     )
 
 

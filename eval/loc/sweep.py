@@ -37,7 +37,10 @@ BLOCK = 50
 #: outcome fields a block must hold to be reused: a block saved before they were
 #: recorded (cone strike, pace, limit speed) is run again, which gives the same
 #: episodes (their seeds are unchanged) with the fields filled in
-RECORDED = ("cone_strike", "target_speed", "limit_speed")
+RECORDED = (
+    "cone_strike", "target_speed", "limit_speed", "first_failure", "cone_clearance",
+    "peak_lateral_error", "rms_lateral_error", "side_slip_ratio",
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -85,7 +88,7 @@ def load_block(block: Block, root: Path) -> list[EpisodeOutcome] | None:
     saved = data["outcomes"][: block.count]
     if any(field not in o for o in saved for field in RECORDED):
         return []  # saved before these fields were recorded: run again (same seeds)
-    return [EpisodeOutcome(**o) for o in saved]
+    return [EpisodeOutcome.from_dict(o) for o in saved]
 
 
 def save_block(block: Block, root: Path, outcomes: list[EpisodeOutcome]) -> None:

@@ -21,6 +21,7 @@ from tests.env_helpers import (
     random_actions,
     throttle_levels,
 )
+from tracked_env import ground as C
 from tracked_env.envs.docs import observation_markdown
 from tracked_env.task import observation_table
 
@@ -318,6 +319,12 @@ def check_info(info: dict, env) -> None:
             assert isinstance(info[k], np.ndarray) and info[k].shape == shape, k
             assert np.all(np.isfinite(info[k])), k
     assert isinstance(info["is_success"], bool)
+    gates = info["gate_clearance"]
+    assert isinstance(gates, np.ndarray) and gates.shape == (C.MAX_GATES,)
+    assert isinstance(info["cone_clearance"], float) and info["cone_clearance"] == gates.min()
+    assert not np.isnan(gates).any()
+    limit = env.unwrapped.cfg.events.spin_out_side_slip
+    assert info["side_slip_ratio"] == pytest.approx(info["peak_side_slip"] / limit, rel=1e-12)
     assert info["loss_of_control"] in LOC_KINDS
     assert info["cost"] == (0.0 if info["loss_of_control"] is None else 1.0)
     assert info["speed"] == pytest.approx(math.hypot(info["u"], info["v"]), rel=1e-12)

@@ -47,7 +47,7 @@ def test_a_footprint_10_cm_inside_a_cone_line_has_10_cm_clearance(yaw, side):
     y = side * (2.0 - 0.10 - reach(yaw))
     m, per_gate, hit = clearance(30.0, y, yaw)
     assert m == pytest.approx(0.10, abs=1e-12)
-    assert per_gate[0] == m and np.isnan(per_gate[1:]).all()
+    assert per_gate[0] == m and np.isinf(per_gate[1:]).all()
     assert not hit
 
 
@@ -59,7 +59,7 @@ def test_a_strike_of_known_depth_is_minus_that_depth(yaw, depth):
     stays 3 - 2 reach + depth >= 0.1 m inside its line)."""
     m, per_gate, hit = clearance(75.0, -1.0 - depth + reach(yaw), yaw)
     assert m == pytest.approx(-depth, abs=1e-12)
-    assert np.isnan(per_gate[0]) and per_gate[1] == m
+    assert np.isinf(per_gate[0]) and per_gate[1] == m
     assert hit
 
 
@@ -81,10 +81,10 @@ def test_only_the_corners_inside_a_gate_count():
 
 def test_no_gate_no_clearance():
     """Wholly on open ground (the approach, the gap between the gates, past the end):
-    NaN, and no strike, however far off the centreline."""
+    +inf (nothing to clear), and no strike, however far off the centreline."""
     for x, y in ((4.0, 1.0), (55.0, -2.5), (100.0, 0.0)):
         m, per_gate, hit = clearance(x, y, 0.1)
-        assert math.isnan(m) and np.isnan(per_gate).all() and not hit
+        assert m == math.inf and (per_gate == math.inf).all() and not hit
 
 
 def test_gates_are_runs_of_gated_pieces():
@@ -110,5 +110,5 @@ def test_negative_clearance_is_exactly_a_strike_on_the_lane_change():
     C.cone_strikes(courses, x, y, yaw, HALF_L, HALF_W, hit)
     assert 100 < hit.sum() < n - 100  # both kinds are there
     np.testing.assert_array_equal(out < 0, hit)
-    np.testing.assert_array_equal(out, np.fmin.reduce(per_gate, axis=1))
-    assert np.isnan(per_gate[:, 3:]).all()  # three gates
+    np.testing.assert_array_equal(out, per_gate.min(axis=1))
+    assert np.isinf(per_gate[:, 3:]).all()  # three gates

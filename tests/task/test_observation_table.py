@@ -22,6 +22,7 @@ from tracked_env.task import (
     observation_table,
     observe,
 )
+from tracked_env.task.margins import fresh_margins
 from tracked_env.task.state import objects
 
 N = 3
@@ -57,6 +58,7 @@ def hand_built(cfg, seed: int = 0):
         cone_strike=np.zeros(N, dtype=bool),
         had_strike=np.zeros(N, dtype=bool),
         is_success=np.zeros(N, dtype=bool),
+        **fresh_margins(N)._asdict(),
         reward=RewardTerms(*(take(N) for _ in RewardTerms._fields)),
         friction=objects([{}, {}, {}]),
     )

@@ -119,7 +119,7 @@ def observe_twin(rows, states, outputs, ep):
     return (cols / np.array([r.scale for r in rows])).astype(np.float32)
 
 
-def batch_info_twin(states, outputs, sim_time, ep, controls):
+def batch_info_twin(states, outputs, sim_time, ep, controls, slip_limit):
     s, o = states, outputs
     failure = ep.loss_of_control.copy()
     failure[ep.cone_strike & (failure == None)] = "cone_strike"  # noqa: E711
@@ -152,6 +152,12 @@ def batch_info_twin(states, outputs, sim_time, ep, controls):
         "failure": failure,
         "is_success": ep.is_success.copy(),
         "cost": (ep.loss_of_control != None).astype(np.float64),  # noqa: E711
+        "cone_clearance": ep.cone_clearance.copy(),
+        "gate_clearance": ep.gate_clearance.copy(),
+        "peak_lateral_error": ep.peak_lateral_error.copy(),
+        "rms_lateral_error": np.sqrt(ep.lateral_error_sq / np.maximum(ep.steps, 1)),
+        "peak_side_slip": ep.peak_side_slip.copy(),
+        "side_slip_ratio": ep.peak_side_slip / slip_limit,
     }
     if controls:
         info.update(gear=ep.gear.copy(), steer=ep.steer.copy(), throttle=ep.throttle.copy())
@@ -237,6 +243,12 @@ def random_episode(rng, cfg, states, n=N):
         cone_strike=rng.random(n) < 0.3,
         had_strike=rng.random(n) < 0.3,
         is_success=rng.random(n) < 0.3,
+        cone_clearance=np.where(rng.random(n) < 0.3, np.inf, rng.normal(0.2, 0.3, n)),
+        gate_clearance=np.where(rng.random((n, C.MAX_GATES)) < 0.5, np.inf, 0.4),
+        peak_lateral_error=rng.uniform(0.0, 3.0, n),
+        lateral_error_sq=rng.uniform(0.0, 9.0, n),
+        steps=rng.integers(0, 3, n),
+        peak_side_slip=rng.uniform(0.0, 1.0, n),
         reward=RewardTerms(*(rng.normal(0.0, 1.0, n) for _ in RewardTerms._fields)),
         friction=objects([{} for _ in range(n)]),
     )
@@ -336,12 +348,13 @@ def test_observation_info_and_rows_equal_their_twins(mode, kw):
     rows = observation_rows(cfg)
     assert same(observe(rows, states, outputs, ep), observe_twin(rows, states, outputs, ep))
     controls = mode == "gear"
-    want = batch_info_twin(states, outputs, sim_time, ep, controls)
-    got = batch_info(states, outputs, sim_time, ep, controls)
+    limit = cfg.events.spin_out_side_slip
+    want = batch_info_twin(states, outputs, sim_time, ep, controls, limit)
+    got = batch_info(states, outputs, sim_time, ep, controls, limit)
     assert list(got) == list(want)  # the same entries, in the same order
     for k in want:
         assert same(got[k], want[k]), k
-    blocks = info_blocks(states, outputs, sim_time, ep, controls)
+    blocks = info_blocks(states, outputs, sim_time, ep, controls, limit)
     for i in (0, 17, 49):
         row, old = blocks.row(i), info_rows(want, [i])[0]
         assert list(row) == list(old)

@@ -74,15 +74,15 @@ def cone_clearance(courses, x, y, yaw, half_length, half_width, out, per_gate):
     :func:`cone_strikes`, its corners projected as there) to the cone lines of the gated
     sections its corners are in: per corner, the lesser of ``left - e`` and ``e + right``;
     ``per_gate`` (N, MAX_GATES) the least over the corners in each gate, ``out`` (N,) the
-    least over the gates, NaN where no corner is in one. Negative: a cone struck, by that
-    depth (``out < 0`` exactly where :func:`cone_strikes` is True). The corners are the
-    footprint's nearest points to a straight cone line; beside a curved one they stand
-    for the footprint as the strike rule has them."""
+    least over the gates, +inf where no corner is in one (nothing to clear). Negative: a
+    cone struck, by that depth (``out < 0`` exactly where :func:`cone_strikes` is True).
+    The corners are the footprint's nearest points to a straight cone line; beside a
+    curved one they stand for the footprint as the strike rule has them."""
     for b in range(courses.shape[0]):
         c = courses[b]
         cy, sy = math.cos(yaw[b]), math.sin(yaw[b])
-        per_gate[b, :] = math.nan
-        least = math.nan
+        per_gate[b, :] = math.inf
+        least = math.inf
         for corner in range(4):
             a = half_length if corner < 2 else -half_length
             w = half_width if corner % 2 == 0 else -half_width
@@ -92,10 +92,8 @@ def cone_clearance(courses, x, y, yaw, half_length, half_width, out, per_gate):
             left, right, gate = gate_at(c, s)
             if gate >= 0 and 0.0 <= s < c[LENGTH]:
                 m = min(left - e, e + right)
-                if not m >= per_gate[b, gate]:  # NaN: the gate's first corner
-                    per_gate[b, gate] = m
-                if not m >= least:
-                    least = m
+                per_gate[b, gate] = min(per_gate[b, gate], m)
+                least = min(least, m)
         out[b] = least
 
 

@@ -19,8 +19,8 @@ class ConeMargins(NamedTuple):
     """The footprint against the cone lines after a step, N vehicles."""
 
     strike: np.ndarray  # (N,) bool: a corner outside a gated section's cone lines
-    clearance: np.ndarray  # (N,) [m] signed, least over the gates; NaN: in none
-    per_gate: np.ndarray  # (N, MAX_GATES) [m] signed, each gate's; NaN: not in it
+    clearance: np.ndarray  # (N,) [m] signed, least over the gates; +inf: in none
+    per_gate: np.ndarray  # (N, MAX_GATES) [m] signed, each gate's; +inf: not in it
 
 
 def road_departures(courses: np.ndarray, where: CoursePosition) -> np.ndarray:

@@ -2,7 +2,8 @@
 
 - ``cone_clearance`` [m]: the footprint's least signed clearance to a gated section's
   cone lines (:func:`tracked_env.task.gates.cone_margins`; negative: a strike's depth),
-  ``gate_clearance`` (N, MAX_GATES) [m] each gate's; NaN where no gate is reached yet;
+  ``gate_clearance`` (N, MAX_GATES) [m] each gate's; +inf where no gate is reached yet
+  (nothing to clear: a course without gates is +inf throughout);
 - ``peak_lateral_error`` [m]: the largest |lateral error| at a step's end, and
   ``lateral_error_sq`` [m^2] the sum of their squares over ``steps`` steps (the RMS:
   :func:`rms_lateral_error`);
@@ -31,8 +32,8 @@ if TYPE_CHECKING:  # annotations only
 class Margins(NamedTuple):
     """The running margins of N episodes (the module docstring's fields)."""
 
-    cone_clearance: np.ndarray  # (N,) [m] least signed clearance so far; NaN: no gate yet
-    gate_clearance: np.ndarray  # (N, MAX_GATES) [m] each gate's least; NaN: not reached
+    cone_clearance: np.ndarray  # (N,) [m] least signed clearance so far; +inf: no gate yet
+    gate_clearance: np.ndarray  # (N, MAX_GATES) [m] each gate's least; +inf: not reached
     peak_lateral_error: np.ndarray  # (N,) [m] max |lateral error| over the steps
     lateral_error_sq: np.ndarray  # (N,) [m^2] sum of the steps' squared lateral errors
     steps: np.ndarray  # (N,) int control steps taken
@@ -42,8 +43,8 @@ class Margins(NamedTuple):
 def fresh_margins(k: int) -> Margins:
     """The margins of k episodes before their first step."""
     return Margins(
-        np.full(k, np.nan),
-        np.full((k, C.MAX_GATES), np.nan),
+        np.full(k, np.inf),
+        np.full((k, C.MAX_GATES), np.inf),
         np.zeros(k),
         np.zeros(k),
         np.zeros(k, dtype=np.int64),
@@ -67,9 +68,9 @@ def step_margins(
     slip = np.where(ok & fast, outputs[:, L.PEAK_SIDE_SLIP], 0.0)
     e = np.where(ok, np.abs(lateral_error), np.nan)
     clearance, per_gate = m.cone_clearance, m.gate_clearance
-    if cone is not None:  # fmin: a NaN (no gate) leaves the other side
-        clearance = np.fmin(clearance, cone.clearance)
-        per_gate = np.fmin(per_gate, cone.per_gate)
+    if cone is not None:
+        clearance = np.minimum(clearance, cone.clearance)
+        per_gate = np.minimum(per_gate, cone.per_gate)
     return Margins(
         clearance,
         per_gate,

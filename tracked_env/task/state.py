@@ -38,7 +38,7 @@ class EpisodeState(NamedTuple):
     is_success: np.ndarray  # (N,) bool: reached the end, never out of control, no cone hit
     # the running margins (margins.py's Margins, its fields in its order)
     cone_clearance: np.ndarray  # (N,) [m] least signed clearance to a gate's cone lines
-    gate_clearance: np.ndarray  # (N, MAX_GATES) [m] each gate's; NaN: not reached
+    gate_clearance: np.ndarray  # (N, MAX_GATES) [m] each gate's; +inf: not reached
     peak_lateral_error: np.ndarray  # (N,) [m] max |lateral error| over the steps
     lateral_error_sq: np.ndarray  # (N,) [m^2] sum of the steps' squared lateral errors
     steps: np.ndarray  # (N,) int control steps taken
