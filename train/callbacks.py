@@ -5,13 +5,14 @@ stopping on request.
 ``VecMonitor``, with the step info at done) of every episode that ends during a
 rollout, and records at the rollout's end, under ``task/``: ``episodes``,
 ``success_rate``, ``loc_rate`` and ``loc_<kind>`` (every kind of
-:data:`tracked_env.task.loss_of_control.LOC_KINDS`), ``timeout_rate`` (the three rates
-sum to 1), ``mean_speed`` [m/s] (the info's, else ``progress / sim_time``) and
-``ep_<term>`` (the mean per-episode sum of every ``reward_*`` term the infos carry).
-SB3's own ``rollout/success_rate`` is dropped (another window over the same rate).
-With ``line_every=N`` it also prints one line over the episodes of every ``N``
-rollouts. These are statistics of the *stochastic* training policy; what each key
-means and how far they differ from the deterministic policy's: docs/training.md."""
+:data:`tracked_env.task.loss_of_control.LOC_KINDS`), ``strike_rate`` (cone strikes),
+``timeout_rate`` (the four rates sum to 1), ``mean_speed`` [m/s] (the info's, else
+``progress / sim_time``) and ``ep_<term>`` (the mean per-episode sum of every
+``reward_*`` term the infos carry). SB3's own ``rollout/success_rate`` is dropped
+(another window over the same rate). With ``line_every=N`` it also prints one line
+over the episodes of every ``N`` rollouts. These are statistics of the *stochastic*
+training policy; what each key means and how far they differ from the deterministic
+policy's: docs/training.md."""
 
 from __future__ import annotations
 
@@ -49,6 +50,7 @@ class Tally:
     def __init__(self):
         self.ended = 0
         self.successes = 0
+        self.strikes = 0
         self.kinds: Counter[str] = Counter()
         self.speeds: list[float] = []
         self.returns: list[float] = []
@@ -60,6 +62,8 @@ class Tally:
         kind = info.get("loss_of_control")
         if kind is not None:
             self.kinds[str(kind)] += 1
+        elif info.get("failure") == "cone_strike":  # a loss of control first on a tie
+            self.strikes += 1
         speed = episode_mean_speed(info)
         if math.isfinite(speed):
             self.speeds.append(speed)
@@ -73,14 +77,14 @@ class Tally:
 
     @property
     def timeouts(self) -> int:
-        """Neither a success nor a loss of control: an episode ends only by reaching the
-        end (a success unless control was lost), by a loss of control, or by the time
-        limit."""
-        return self.ended - self.successes - self.losses
+        """Neither a success, a loss of control nor a cone strike at the episode's last
+        step: an episode ends only by reaching the end (a success unless control was
+        lost or a cone struck), by a failure, or by the time limit."""
+        return self.ended - self.successes - self.losses - self.strikes
 
 
 class TaskStats(BaseCallback):
-    """Success, loss-of-control, time-out and speed of the episodes ended in each
+    """Success, loss-of-control, cone-strike, time-out and speed of the episodes ended in each
     rollout (logged under ``task/``); with ``line_every``, a line every that many
     rollouts, written by ``write`` (default ``print``) out of ``total`` steps."""
 
@@ -124,6 +128,7 @@ class TaskStats(BaseCallback):
             self.logger.record("task/episodes", n)
             self.logger.record("task/success_rate", t.successes / n)
             self.logger.record("task/loc_rate", t.losses / n)
+            self.logger.record("task/strike_rate", t.strikes / n)
             self.logger.record("task/timeout_rate", t.timeouts / n)
             for kind in sorted(set(LOC_KINDS) | set(t.kinds)):
                 self.logger.record(f"task/loc_{kind}", t.kinds.get(kind, 0) / n)
@@ -150,7 +155,8 @@ class TaskStats(BaseCallback):
         speed = f", {np.mean(t.speeds):.2f} m/s" if t.speeds else ""
         return (
             f"{steps} steps, {n:,} episodes: success {t.successes / n:.3f}, "
-            f"loss of control {t.losses / n:.3f}, time-out {t.timeouts / n:.3f}{speed}, "
+            f"loss of control {t.losses / n:.3f}, cone strike {t.strikes / n:.3f}, "
+            f"time-out {t.timeouts / n:.3f}{speed}, "
             f"return {np.mean(t.returns):.1f}"
         )
 

@@ -1,6 +1,7 @@
 """``python -m train.curve DIR``: the training curve of a run as ``DIR/curve.png``, from
-its Monitor CSVs (``train_<start>.monitor.csv``): episode return, success and
-loss-of-control rates (rolling means) against training steps. ``python -m train.ppo``
+its Monitor CSVs (``train_<start>.monitor.csv``): episode return, and the rates of the
+episodes' ends, success, loss of control, cone strike and time-out (rolling means, they
+sum to 100%), against training steps. ``python -m train.ppo``
 writes it at the end of every run.
 
 The window follows the run's length (:func:`window_for`: a twentieth of its episodes,
@@ -25,6 +26,15 @@ import numpy as np
 WINDOW_SHARE, WINDOW_MIN, WINDOW_MAX = 1 / 20, 50, 2000
 
 
+#: the ends drawn: (read_monitor's key, label, colour)
+ENDS = (
+    ("success", "success", "tab:green"),
+    ("loss", "loss of control", "tab:red"),
+    ("strike", "cone strike", "tab:orange"),
+    ("timeout", "time-out", "tab:grey"),
+)
+
+
 def window_for(episodes: int) -> int:
     """Episodes in the rolling means of a run of ``episodes`` episodes: a twentieth of
     them (a resolution of 5% of the run), at least 50 (a rate's standard error at most
@@ -38,14 +48,16 @@ def _segment_start(path: Path) -> int:
 
 
 def read_monitor(run: Path) -> dict[str, np.ndarray]:
-    """Every episode of every segment, in order: return, length (steps), success, loss,
-    and ``step``: the training step it ended at, approximately (its segment's first
-    step, from the file name, plus the steps of the segment's episodes ended so far:
-    the episodes still running in the batch are not counted)."""
+    """Every episode of every segment, in order: return, length (steps), how it ended
+    (``success``, ``loss``, ``strike``: its last step's ``failure`` is a cone strike,
+    never in CSVs written before that column; ``timeout``: none of them), and ``step``:
+    the training step it ended at, approximately (its segment's first step, from the
+    file name, plus the steps of the segment's episodes ended so far: the episodes still
+    running in the batch are not counted)."""
     files = sorted(run.glob("train_*.monitor.csv"), key=_segment_start)
     if not files:
         raise FileNotFoundError(f"no train_*.monitor.csv in {run}")
-    r, steps, succ, loss, at = [], [], [], [], []
+    r, steps, succ, loss, strike, at = [], [], [], [], [], []
     for f in files:
         done = _segment_start(f)
         with f.open() as fh:
@@ -55,15 +67,13 @@ def read_monitor(run: Path) -> dict[str, np.ndarray]:
                 steps.append(int(row["l"]))
                 succ.append(row["is_success"] == "True")
                 loss.append(row["loss_of_control"] not in ("", "None"))
+                strike.append(row.get("failure") == "cone_strike" and not loss[-1])
                 done += steps[-1]
                 at.append(done)
-    return {
-        "r": np.array(r),
-        "l": np.array(steps, dtype=int),
-        "success": np.array(succ, dtype=bool),
-        "loss": np.array(loss, dtype=bool),
-        "step": np.array(at, dtype=int),
-    }
+    ends = {k: np.array(v, dtype=bool) for k, v in (("success", succ), ("loss", loss))}
+    ends["strike"] = np.array(strike, dtype=bool)
+    ends["timeout"] = ~(ends["success"] | ends["loss"] | ends["strike"])
+    return {"r": np.array(r), "l": np.array(steps, dtype=int), **ends, "step": np.array(at)}
 
 
 def rolling(x: np.ndarray, n: int) -> np.ndarray:
@@ -92,10 +102,8 @@ def plot(run: Path, window: int | None = None) -> Path:
     a.plot(steps, rolling(m["r"], window)[full], color="tab:blue", **style)
     a.set_ylabel("episode return")
     a.grid(alpha=0.3)
-    b.plot(steps, 100 * rolling(m["success"], window)[full], label="success",
-           color="tab:green", **style)  # fmt: skip
-    b.plot(steps, 100 * rolling(m["loss"], window)[full], label="loss of control",
-           color="tab:red", **style)  # fmt: skip
+    for key, label, colour in ENDS:
+        b.plot(steps, 100 * rolling(m[key], window)[full], label=label, color=colour, **style)
     b.set_ylabel("% of episodes")
     b.set_xlabel("training steps")
     b.set_ylim(0, 100)

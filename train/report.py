@@ -2,9 +2,10 @@
 
 Every cell comes from :func:`agents.evaluate`'s result dicts (``episodes``,
 ``successes``, ``success_rate``, ``success_ci``, ``losses_of_control``, ``loc_rate``,
-``loc_ci``, ``by_kind``, ``mean_speed``, ``mean_time_s``); the verdict lines compare
-the Wilson 95% intervals. The time-out rate is what is left: an episode that neither
-finished nor lost control was stopped by the time limit, so the three rates sum to 1.
+``loc_ci``, ``by_kind``, ``strike_ends``, ``mean_speed``, ``mean_time_s``); the verdict
+lines compare the Wilson 95% intervals. Each episode has one end: a success, a loss of
+control, a cone strike (the first failure wins, a loss of control on a tie) or a
+time-out, what is left (the time limit stopped it), so the four rates sum to 1.
 """
 
 from __future__ import annotations
@@ -20,14 +21,27 @@ def rate_ci(rate: float, ci: Sequence[float]) -> str:
     return f"{rate:.3f} [{ci[0]:.3f}, {ci[1]:.3f}]"
 
 
+def strikes(r: Mapping) -> int:
+    """Episodes ended by a cone strike (0 in results saved before it was counted)."""
+    return int(r.get("strike_ends", 0))
+
+
 def timeouts(r: Mapping) -> int:
-    """Episodes that neither finished nor lost control (the time limit ended them)."""
-    return int(r["episodes"]) - int(r["successes"]) - int(r["losses_of_control"])
+    """Episodes that neither finished, lost control nor struck a cone (the time limit
+    ended them)."""
+    return int(r["episodes"]) - int(r["successes"]) - int(r["losses_of_control"]) - strikes(r)
+
+
+def _count_cell(n: int, episodes: int) -> str:
+    return rate_ci(n / episodes, wilson_interval(n, episodes))
 
 
 def timeout_cell(r: Mapping) -> str:
-    n = timeouts(r)
-    return rate_ci(n / r["episodes"], wilson_interval(n, r["episodes"]))
+    return _count_cell(timeouts(r), r["episodes"])
+
+
+def strike_cell(r: Mapping) -> str:
+    return _count_cell(strikes(r), r["episodes"])
 
 
 def _kinds(by_kind: Mapping[str, int]) -> str:
@@ -53,15 +67,16 @@ def table(results: Mapping[str, Mapping], env_id: str, seed: int) -> str:
         f"Evaluation on {episodes} seeded episodes of {env_id} (seed {seed}), "
         "deterministic actions; rates with Wilson 95% intervals",
         "",
-        "| driver | success rate | loss-of-control rate | LOC by kind | time-out rate "
-        "| mean speed | mean time |",
-        "|---|---|---|---|---|---|---|",
+        "| driver | success rate | loss-of-control rate | LOC by kind | cone-strike rate "
+        "| time-out rate | mean speed | mean time |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for name, r in rows:
         lines.append(
             f"| {name} | {rate_ci(r['success_rate'], r['success_ci'])} "
             f"| {rate_ci(r['loc_rate'], r['loc_ci'])} | {_kinds(r['by_kind'])} "
-            f"| {timeout_cell(r)} | {r['mean_speed']:.2f} m/s | {r['mean_time_s']:.1f} s |"
+            f"| {strike_cell(r)} | {timeout_cell(r)} | {r['mean_speed']:.2f} m/s "
+            f"| {r['mean_time_s']:.1f} s |"
         )
     first, a = rows[0]
     for other, b in rows[1:]:

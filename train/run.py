@@ -64,7 +64,7 @@ def make_env(s: dict[str, Any], start: int):
     venv = VecMonitor(
         venv,
         filename=str(s["out"] / f"train_{start}"),
-        info_keywords=("is_success", "loss_of_control"),
+        info_keywords=("is_success", "loss_of_control", "failure"),
     )
     norm = config_io.normalize_kwargs(s["hyperparams"])
     if norm is None:

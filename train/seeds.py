@@ -32,7 +32,7 @@ import traceback
 from pathlib import Path
 
 from . import config_io
-from .report import rate_ci, timeout_cell
+from .report import rate_ci, strike_cell, timeout_cell
 from .run import INTERRUPTED, raise_on_sigterm, run_one
 from .settings import CONFIG, DEFAULT_ENV, UsageError, resolve
 
@@ -260,17 +260,17 @@ def summarise(root: Path, seeds: list[int], status: dict[int, int]) -> str:
     lines.append(f"Seeds {', '.join(map(str, seeds))} under {root}")
     lines.append("")
     lines.append("| seed | status | steps | steps/s | success rate | loss-of-control rate "
-                 "| time-out rate | mean speed |")  # fmt: skip
-    lines.append("|---|---|---|---|---|---|---|---|")
+                 "| cone-strike rate | time-out rate | mean speed |")  # fmt: skip
+    lines.append("|---|---|---|---|---|---|---|---|---|")
     for n, r in per_seed.items():
         run = r["run"] or {}
         ppo = (r["eval"] or {}).get("results", {}).get("ppo")
         rates = (
             f"{rate_ci(ppo['success_rate'], ppo['success_ci'])} "
-            f"| {rate_ci(ppo['loc_rate'], ppo['loc_ci'])} | {timeout_cell(ppo)} "
-            f"| {ppo['mean_speed']:.2f} m/s"
+            f"| {rate_ci(ppo['loc_rate'], ppo['loc_ci'])} | {strike_cell(ppo)} "
+            f"| {timeout_cell(ppo)} | {ppo['mean_speed']:.2f} m/s"
             if ppo
-            else "- | - | - | -"
+            else "- | - | - | - | -"
         )
         lines.append(
             f"| {n} | {run.get('status', 'missing')} | {run.get('num_timesteps', '-')} "

@@ -13,9 +13,11 @@ from tracked_env.task.loss_of_control import LOC_KINDS
 from train.callbacks import TaskStats, episode_mean_speed, line_interval
 
 
-def _info(done_kind=None, success=False, progress=30.0, t=10.0, term=-1.0, end=True, r=0.0):
+def _info(done_kind=None, success=False, progress=30.0, t=10.0, term=-1.0, end=True, r=0.0,
+          strike=False):  # fmt: skip
     info = {"progress": progress, "sim_time": t, "reward_progress": term, "is_success": success}
     info["loss_of_control"] = done_kind
+    info["failure"] = done_kind or ("cone_strike" if strike else None)
     if end:
         info["episode"] = {"r": r, "l": 1}
     return info
@@ -25,8 +27,8 @@ def test_rollout_statistics_from_episode_ends():
     cb = TaskStats()
     logger = Logger(None, [])
     cb.model = SimpleNamespace(logger=logger)
-    # step 1: nothing ends; step 2: three of four envs end
-    cb.locals = {"infos": [_info(end=False) for _ in range(4)], "dones": np.zeros(4, bool)}
+    # step 1: nothing ends; step 2: all six end
+    cb.locals = {"infos": [_info(end=False) for _ in range(6)], "dones": np.zeros(6, bool)}
     cb._on_step()
     cb.locals = {
         "infos": [
@@ -34,23 +36,28 @@ def test_rollout_statistics_from_episode_ends():
             _info("spin_out", progress=10.0, t=5.0),
             _info("rollover", progress=6.0, t=2.0),
             _info(progress=12.0, t=60.0),  # stopped by the time limit in control
+            _info(progress=8.0, t=4.0, strike=True),
+            _info("spin_out", progress=10.0, t=5.0, strike=True),  # both: LOC first on a tie
         ],
-        "dones": np.array([True, True, True, True]),
+        "dones": np.array([True] * 6),
     }
     cb._on_step()
     cb._on_rollout_end()
     v = logger.name_to_value
-    assert v["task/episodes"] == 4
-    assert math.isclose(v["task/success_rate"], 1 / 4)
-    assert math.isclose(v["task/loc_rate"], 2 / 4)
-    assert math.isclose(v["task/timeout_rate"], 1 / 4)  # the three sum to 1
-    assert math.isclose(v["task/loc_spin_out"], 1 / 4) and v["task/loc_road_departure"] == 0
+    assert v["task/episodes"] == 6
+    assert math.isclose(v["task/success_rate"], 1 / 6)
+    assert math.isclose(v["task/loc_rate"], 3 / 6)
+    assert math.isclose(v["task/strike_rate"], 1 / 6)
+    assert math.isclose(v["task/timeout_rate"], 1 / 6)
+    ends = ("success_rate", "loc_rate", "strike_rate", "timeout_rate")
+    assert math.isclose(sum(v[f"task/{k}"] for k in ends), 1.0)  # the four sum to 1
+    assert math.isclose(v["task/loc_spin_out"], 2 / 6) and v["task/loc_road_departure"] == 0
     assert all(f"task/loc_{k}" in v for k in LOC_KINDS)
-    assert math.isclose(v["task/mean_speed"], (4.0 + 2.0 + 3.0 + 0.2) / 4)
+    assert math.isclose(v["task/mean_speed"], (4.0 + 2.0 + 3.0 + 0.2 + 2.0 + 2.0) / 6)
     assert math.isclose(v["task/ep_progress"], -2.0)  # two steps of -1 per episode
     # the window restarts: a rollout with no episode ending records nothing new
     logger.name_to_value.clear()
-    cb.locals = {"infos": [_info(end=False) for _ in range(4)], "dones": np.zeros(4, bool)}
+    cb.locals = {"infos": [_info(end=False) for _ in range(6)], "dones": np.zeros(6, bool)}
     cb._on_step()
     cb._on_rollout_end()
     assert "task/episodes" not in logger.name_to_value
@@ -72,7 +79,7 @@ def test_a_line_every_n_rollouts_over_their_episodes():
     assert not cb.model.ep_success_buffer  # SB3's second success rate is not logged
     assert lines == [
         "2,000/4,000 steps, 3 episodes: success 0.333, loss of control 0.333, "
-        "time-out 0.333, 2.03 m/s, return -2.0"
+        "cone strike 0.000, time-out 0.333, 2.03 m/s, return -2.0"
     ]
     assert line_interval(123) == 12 and line_interval(3) == 1  # about ten lines a run
 
