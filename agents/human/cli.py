@@ -107,7 +107,7 @@ def drive(args) -> int:
             header, arrays, outcome, conditions = session.episode(index)
             path = recording.write_episode(out, index, header, arrays, outcome, conditions)
             outcomes.append(outcome)
-            print(f"episode {index}: {_verdict(outcome)} -> {path}", flush=True)
+            print(f"episode {index}: {verdict(outcome)} -> {path}", flush=True)
             if args.screenshot and index == len(done):  # the window as the episode ended
                 save_png(window.snapshot(), Path(args.screenshot))
     except Quit:
@@ -121,8 +121,12 @@ def drive(args) -> int:
     return 0
 
 
-def _verdict(o) -> str:
-    kind = o.loss_of_control or ("finished" if o.success else "time up")
+def verdict(o) -> str:
+    """One line on how an episode ended: finished, its loss of control's kind, cone strike
+    or time up (:attr:`~agents.outcomes.EpisodeOutcome.end`), its time and speed."""
+    kind = {"success": "finished", "cone_strike": "cone strike", "time_out": "time up"}.get(
+        o.end, o.loss_of_control
+    )
     return (
         f"{kind}, {o.time_s:.1f} s, mean speed {o.mean_speed:.2f} m/s (pace {o.target_speed:.2f})"
     )

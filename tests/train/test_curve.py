@@ -75,3 +75,21 @@ def test_a_directory_without_monitor_files_is_named(tmp_path, capsys):
     _monitor(tmp_path / "train_0.monitor.csv", [])
     assert curve.main([str(tmp_path)]) == 2
     assert "no episode ended" in capsys.readouterr().err
+
+
+def test_cone_strikes_and_time_outs_are_their_own_ends(tmp_path):
+    """With the ``failure`` column (runs since cone strikes were told apart): a strike is
+    neither a loss of control nor a time-out, a loss of control with a strike on the
+    same step is a loss of control; the four ends partition the episodes."""
+    lines = ['#{"t_start": 0}', "r,l,t,is_success,loss_of_control,failure"]
+    lines += ["1.0,10,0.0,True,,", "0.0,10,0.0,False,spin_out,spin_out",
+              "0.0,10,0.0,False,,cone_strike", "0.0,10,0.0,False,,",
+              "0.0,10,0.0,False,rollover,rollover"]  # fmt: skip
+    (tmp_path / "train_0.monitor.csv").write_text("\n".join(lines) + "\n")
+    m = curve.read_monitor(tmp_path)
+    assert m["success"].tolist() == [True, False, False, False, False]
+    assert m["loss"].tolist() == [False, True, False, False, True]
+    assert m["strike"].tolist() == [False, False, True, False, False]
+    assert m["timeout"].tolist() == [False, False, False, True, False]
+    ends = np.stack([m[k] for k, _, _ in curve.ENDS])
+    assert (ends.sum(axis=0) == 1).all()
