@@ -175,6 +175,8 @@ def run(args, plan: Plan) -> int:
     made = ["envelope.csv", "envelope.json"]
     if plots.envelope(rows, plan.search.low, plan.search.high, out / "envelope.png"):
         made.append("envelope.png")
+    if plots.margins(detailed, out / "margins.png"):
+        made.append("margins.png")
     print(to_markdown(header, rows), end="")
     rate = header["run"]["episodes_per_s"]
     rounds_text = f" over {rounds} round{'' if rounds == 1 else 's'}"

@@ -1,6 +1,11 @@
 """Rows of an envelope (one per driver and condition) and the files they go to:
 ``envelope.csv``, ``envelope.json`` (rows with every pace's counts, and eval.loc's run
-header) and the printed table."""
+header) and the printed table.
+
+Each pace's episodes count once, by their end (success, loss of control, cone strike,
+time-out: :attr:`agents.outcomes.EpisodeOutcome.end`), with the margins' mean and worse
+tail (:func:`agents.outcomes.margin_stats`); a row's margins are those at its highest
+safe pace (NaN without one)."""
 
 from __future__ import annotations
 
@@ -9,8 +14,9 @@ import io
 import math
 
 from agents import wilson_interval
-from agents.outcomes import pace_stats
+from agents.outcomes import end_counts, margin_stats, pace_stats
 from eval.loc.conditions import AXES
+from eval.loc.results import MARGIN_COLUMNS
 
 from .bracket import classify
 from .search import Cell, Search
@@ -30,6 +36,7 @@ COLUMNS = (
     "failures",
     "limit_speed",
     "settled",
+    *MARGIN_COLUMNS,
 )
 
 
@@ -41,13 +48,18 @@ def pace_rows(cell: Cell, search: Search) -> list[dict]:
         os = cell.outcomes[v]
         n, fails = len(os), sum(o.failure for o in os)
         lo, hi = wilson_interval(fails, n)
+        ends = end_counts(os)
+        margins = margin_stats(os)
         out.append(
             {
                 "speed": v,
                 "episodes": n,
                 "failures": fails,
-                "losses_of_control": sum(o.loss_of_control is not None for o in os),
-                "cone_strikes": sum(o.cone_strike for o in os),
+                "successes": ends["success"],
+                "losses_of_control": ends["loss_of_control"],
+                "cone_strikes": ends["cone_strike"],
+                "time_outs": ends["time_out"],
+                **{k: margins[k] for k in MARGIN_COLUMNS},
                 "failure_rate": fails / n,
                 "wilson_low": lo,
                 "wilson_high": hi,
@@ -65,6 +77,7 @@ def row(cell: Cell, search: Search) -> dict:
     out: dict = {"driver": cell.driver}
     out.update({a: ("default" if v is None else v) for a, v in cell.condition.values().items()})
     del out["speed"]
+    at_safe = margin_stats(cell.outcomes.get(b.safe, [])) if b.safe is not None else {}
     out.update(
         safe_speed=b.safe,
         unsafe_speed=b.unsafe,
@@ -75,6 +88,7 @@ def row(cell: Cell, search: Search) -> dict:
         failures=sum(o.failure for o in every),
         limit_speed=pace_stats(every)["limit_speed"],
         settled=cell.settled,
+        **{k: at_safe.get(k, math.nan) for k in MARGIN_COLUMNS},
     )
     return out
 
@@ -91,6 +105,10 @@ def to_csv(rows: list[dict]) -> str:
             }
         )
     return buf.getvalue()
+
+
+def _num(x: float, fmt: str) -> str:
+    return "-" if x is None or not math.isfinite(x) else fmt.format(x)
 
 
 def _speed(v: float | None) -> str:
@@ -114,8 +132,8 @@ def to_markdown(header: dict, rows: list[dict]) -> str:
         "| driver | "
         + "".join(f"{a} | " for a in axes)
         + "highest safe (m/s) | lowest unsafe (m/s) | envelope | limit speed (m/s) | paces | "
-        "episodes |",
-        "|---" * (len(axes) + 7) + "|",
+        "episodes | clearance p5 at safe (m) | side slip p95 at safe |",
+        "|---" * (len(axes) + 9) + "|",
     ]
     for r in rows:
         cells = "".join(f"{r[a]:g} | " if isinstance(r[a], float) else f"{r[a]} | " for a in axes)
@@ -125,6 +143,7 @@ def to_markdown(header: dict, rows: list[dict]) -> str:
             f"{_speed(r['unsafe_speed'])} | {r['verdict']}"
             f"{'' if r['settled'] else ' (round limit)'} | "
             f"{'-' if math.isnan(limit) else f'{limit:.2f}'} | {r['speeds_tested']} | "
-            f"{r['episodes']} |"
+            f"{r['episodes']} | {_num(r['cone_clearance_p5'], '{:.3f}')} "
+            f"| {_num(100 * r['side_slip_ratio_p95'], '{:.0f}%')} |"
         )
     return "\n".join(lines) + "\n"
