@@ -4,6 +4,7 @@
 - where a vehicle is on its course: :func:`~.course_position.locate_on_course`;
 - what a step is worth: :func:`~.reward.reward_terms`;
 - when an episode ends, and whether it succeeded: :func:`~.outcome.judge_step`;
+- how close it comes to failing: :func:`~.margins.step_margins`;
 - what the agent sees: :func:`~.observation.observe` over the one table
   :func:`~.observation.observation_rows`;
 - how an episode starts: :func:`~.episode.sample_episode`;
@@ -17,6 +18,7 @@ from .course_position import CoursePosition, locate_on_course
 from .driving_task import DrivingTask
 from .episode import EpisodeStart, sample_episode
 from .info import batch_info
+from .margins import Margins, step_margins
 from .observation import CURVATURE_SCALE, ObsRow, observation_rows, observation_table, observe
 from .outcome import Outcome, judge_step
 from .reward import REWARD_TERMS, RewardTerms, reward_terms
@@ -28,6 +30,7 @@ __all__ = [
     "DrivingTask",
     "EpisodeStart",
     "EpisodeState",
+    "Margins",
     "ObsRow",
     "Outcome",
     "RewardTerms",
@@ -40,6 +43,7 @@ __all__ = [
     "observe",
     "reward_terms",
     "sample_episode",
+    "step_margins",
     "locate_on_course",
     "with_rows",
 ]
