@@ -176,6 +176,8 @@ def run(args, plan: Plan) -> int:
     made = ["envelope.csv", "envelope.json"]
     if plots.envelope(rows, plan.search.low, plan.search.high, out / "envelope.png"):
         made.append("envelope.png")
+    if plots.margins(detailed, out / "margins.png"):
+        made.append("margins.png")
     print(to_markdown(header, rows), end="")
     paces = {
         f"{c.driver} {c.condition.key} at {v:g} m/s": os

@@ -19,7 +19,7 @@ from .course_specs import (
     lane_change_pieces,
     parse_pieces,
 )
-from .edges import cone_strikes, departed, off_road
+from .edges import MAX_GATES, cone_clearance, cone_strikes, departed, gate_at, off_road
 from .friction_scenarios import (
     MAP_MARGIN,
     FrictionSettings,
@@ -36,6 +36,7 @@ __all__ = [
     "LANE_CHANGE_APPROACH",
     "LANE_CHANGE_FIELD",
     "LAYOUTS",
+    "MAX_GATES",
     "OFFSET_READINGS",
     "MAP_MARGIN",
     "PRESETS",
@@ -44,6 +45,7 @@ __all__ = [
     "centreline",
     "centreline_bounds",
     "check_memory",
+    "cone_clearance",
     "cone_strikes",
     "corner_pieces",
     "corners_of",
@@ -56,6 +58,7 @@ __all__ = [
     "edges_at",
     "friction_map",
     "friction_maps",
+    "gate_at",
     "half_span",
     "half_spans",
     "lane_change_pieces",
