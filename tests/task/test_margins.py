@@ -106,3 +106,49 @@ def test_evaluate_keeps_the_final_margins():
     assert o.side_slip_ratio == last["side_slip_ratio"]
     assert o.first_failure == last["failure"]
     assert o.end == ("cone_strike" if last["cone_strike"] else "success")
+
+
+def test_the_margins_kernel_is_its_numpy_twin_to_the_bit():
+    """``step_margins`` (one kernel) against the same arithmetic in NumPy, on a random
+    batch with failed steps, slow vehicles, NaN outputs and gates not reached."""
+    from tracked_env import ground
+    from tracked_env.physics import layout as L
+    from tracked_env.task.gates import ConeMargins
+    from tracked_env.task.margins import Margins, step_margins
+
+    rng = np.random.default_rng(7)
+    n, g = 64, ground.MAX_GATES
+    m = Margins(
+        np.where(rng.random(n) < 0.3, np.inf, rng.normal(0.2, 0.1, n)),
+        np.where(rng.random((n, g)) < 0.5, np.inf, rng.normal(0.2, 0.1, (n, g))),
+        rng.random(n),
+        rng.random(n) * 10,
+        rng.integers(0, 100, n),
+        rng.random(n) * 0.3,
+    )
+    states = rng.normal(0, 2, (n, L.NX))
+    outputs = rng.normal(0, 0.2, (n, L.NOUT))
+    outputs[:, L.STATUS] = np.where(rng.random(n) < 0.2, L.STATUS_OK + 1, L.STATUS_OK)
+    outputs[rng.random(n) < 0.1, L.PEAK_SIDE_SLIP] = np.nan
+    e = rng.normal(0, 0.5, n)
+    cone = ConeMargins(rng.random(n) < 0.1, rng.normal(0.1, 0.1, n), rng.normal(0.1, 0.1, (n, g)))
+
+    class Events:
+        spin_out_min_speed = 2.0
+
+    for c in (cone, None):
+        got = step_margins(m, e, states, outputs, c, Events)
+        ok = outputs[:, L.STATUS] == L.STATUS_OK
+        fast = np.hypot(states[:, L.U], states[:, L.V]) > Events.spin_out_min_speed
+        slip = np.where(ok & fast, outputs[:, L.PEAK_SIDE_SLIP], 0.0)
+        ee = np.where(ok, np.abs(e), np.nan)
+        want = Margins(
+            m.cone_clearance if c is None else np.minimum(m.cone_clearance, c.clearance),
+            m.gate_clearance if c is None else np.minimum(m.gate_clearance, c.per_gate),
+            np.fmax(m.peak_lateral_error, ee),
+            m.lateral_error_sq + np.where(ok, ee, 0.0) ** 2,
+            m.steps + ok,
+            np.fmax(m.peak_side_slip, slip),
+        )
+        for name, a, b in zip(Margins._fields, got, want, strict=True):
+            assert a.dtype == b.dtype and a.tobytes() == b.tobytes(), name

@@ -127,13 +127,22 @@ class DrivingTask:
             cfg,
             end.first_strike,
         )
-        margins = Margins(*(getattr(ep, f) for f in Margins._fields))
-        margins = step_margins(
-            margins, where.lateral_error, self.batch.states, out, cone, cfg.events
-        )
+        was = Margins(
+            ep.cone_clearance, ep.gate_clearance, ep.peak_lateral_error,
+            ep.lateral_error_sq, ep.steps, ep.peak_side_slip,
+        )  # fmt: skip
+        now = step_margins(was, where.lateral_error, self.batch.states, out, cone, cfg.events)
         self.state = ep._replace(
-            **where._asdict(),
-            **margins._asdict(),
+            progress=where.progress,
+            lateral_error=where.lateral_error,
+            heading_error=where.heading_error,
+            curvature=where.curvature,
+            cone_clearance=now.cone_clearance,
+            gate_clearance=now.gate_clearance,
+            peak_lateral_error=now.peak_lateral_error,
+            lateral_error_sq=now.lateral_error_sq,
+            steps=now.steps,
+            peak_side_slip=now.peak_side_slip,
             gear=ep.gear if cmd.gear is None else cmd.gear,
             steer=ep.steer if cmd.steer is None else cmd.steer,
             throttle=ep.throttle if cmd.throttle is None else cmd.throttle,

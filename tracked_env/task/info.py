@@ -115,13 +115,14 @@ class InfoBlocks(NamedTuple):
 
     ``block`` (BLOCK_ROWS, N) is fresh: the :data:`FLOATS`, then the :data:`VECTORS`
     at their :data:`VECTOR_ROWS`; ``columns`` holds the other entries by name, (N,)
-    views of the episode state (copied on the way out); ``template`` has every key,
-    in order (:data:`TEMPLATES`).
+    views of the episode state (copied on the way out), ``rows`` the (N, k) ones;
+    ``template`` has every key, in order (:data:`TEMPLATES`).
     """
 
     block: np.ndarray
     columns: dict[str, np.ndarray]
     template: dict[str, None]
+    rows: dict[str, np.ndarray]  # (N, k) entries of the episode state, copied out
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The batch ``info``: every entry a fresh array with leading axis N."""
@@ -129,6 +130,7 @@ class InfoBlocks(NamedTuple):
         out.update(zip(FLOATS, self.block[: len(FLOATS)], strict=True))
         out.update((k, self.block[rows].T.copy()) for k, rows in VECTOR_ROWS)
         out.update((k, v.copy()) for k, v in self.columns.items())
+        out.update((k, v.copy()) for k, v in self.rows.items())
         return out
 
     def row(self, i: int) -> dict[str, Any]:
@@ -140,7 +142,8 @@ class InfoBlocks(NamedTuple):
         out = self.template.copy()
         out.update(zip(FLOATS, col[: len(FLOATS)].tolist(), strict=True))
         out.update((k, col[rows]) for k, rows in VECTOR_ROWS)
-        out.update((k, v.item(i) if v.ndim == 1 else v[i].copy()) for k, v in self.columns.items())
+        out.update((k, v.item(i)) for k, v in self.columns.items())
+        out.update((k, v[i].copy()) for k, v in self.rows.items())
         return out
 
 
@@ -176,7 +179,6 @@ def info_blocks(
         "failure": failures(ep, lost),
         "is_success": ep.is_success,
         "cone_clearance": ep.cone_clearance,
-        "gate_clearance": ep.gate_clearance,
         "peak_lateral_error": ep.peak_lateral_error,
         "rms_lateral_error": rms_lateral_error(ep),
         "peak_side_slip": ep.peak_side_slip,
@@ -184,7 +186,8 @@ def info_blocks(
     }
     if controls:
         columns.update(gear=ep.gear, steer=ep.steer, throttle=ep.throttle)
-    return InfoBlocks(block, columns, TEMPLATES[bool(controls)])
+    rows = {"gate_clearance": ep.gate_clearance}
+    return InfoBlocks(block, columns, TEMPLATES[bool(controls)], rows)
 
 
 def batch_info(

@@ -17,9 +17,11 @@ Every field is (N,) but ``gate_clearance``; the start of an episode is
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
+from numba import njit
 
 from .. import ground as C
 from ..physics import layout as L
@@ -63,22 +65,60 @@ def step_margins(
     """The margins after a step ending at ``states`` (N, NX) with kernel ``outputs``
     (N, NOUT) and ``lateral_error`` (N,) [m]; ``cone``: the step's footprint against the
     cone lines (None: a course without gates)."""
-    ok = outputs[:, L.STATUS] == L.STATUS_OK
-    fast = np.hypot(states[:, L.U], states[:, L.V]) > events.spin_out_min_speed
-    slip = np.where(ok & fast, outputs[:, L.PEAK_SIDE_SLIP], 0.0)
-    e = np.where(ok, np.abs(lateral_error), np.nan)
-    clearance, per_gate = m.cone_clearance, m.gate_clearance
-    if cone is not None:
-        clearance = np.minimum(clearance, cone.clearance)
-        per_gate = np.minimum(per_gate, cone.per_gate)
-    return Margins(
-        clearance,
-        per_gate,
-        np.fmax(m.peak_lateral_error, e),
-        m.lateral_error_sq + np.where(ok, e, 0.0) ** 2,
-        m.steps + ok,
-        np.fmax(m.peak_side_slip, slip),
-    )
+    n = m.steps.shape[0]
+    e = np.empty
+    out = Margins(e(n), e(m.gate_clearance.shape), e(n), e(n), e(n, dtype=np.int64), e(n))
+    gated = cone is not None
+    cone_clear = cone.clearance if gated else m.cone_clearance
+    cone_gates = cone.per_gate if gated else m.gate_clearance
+    margins_kernel(
+        *m, lateral_error, states, outputs, gated, cone_clear, cone_gates,
+        events.spin_out_min_speed, *out,
+    )  # fmt: skip
+    return out
+
+
+@njit(cache=True)
+def _nan_min(a, b):
+    """``np.minimum``: NaN if either is."""
+    if a != a or b != b:
+        return math.nan
+    return a if a <= b else b
+
+
+@njit(cache=True)
+def _fmax(a, b):
+    """``np.fmax``: the other where one is NaN."""
+    if b != b:
+        return a
+    if a != a:
+        return b
+    return a if a >= b else b
+
+
+@njit(cache=True)
+def margins_kernel(
+    clearance, per_gate, peak_e, e_sq, steps, peak_slip,
+    lateral_error, states, outputs, gated, cone_clear, cone_gates, min_speed,
+    clearance_out, per_gate_out, peak_e_out, e_sq_out, steps_out, peak_slip_out,
+):  # fmt: skip
+    """:func:`step_margins`' arithmetic, vehicle by vehicle, into the ``*_out`` arrays."""
+    for b in range(clearance.shape[0]):
+        ok = outputs[b, L.STATUS] == L.STATUS_OK
+        fast = np.hypot(states[b, L.U], states[b, L.V]) > min_speed
+        slip = outputs[b, L.PEAK_SIDE_SLIP] if ok and fast else 0.0
+        e = abs(lateral_error[b]) if ok else math.nan
+        if gated:
+            clearance_out[b] = _nan_min(clearance[b], cone_clear[b])
+            for g in range(per_gate.shape[1]):
+                per_gate_out[b, g] = _nan_min(per_gate[b, g], cone_gates[b, g])
+        else:
+            clearance_out[b] = clearance[b]
+            per_gate_out[b, :] = per_gate[b, :]
+        peak_e_out[b] = _fmax(peak_e[b], e)
+        e_sq_out[b] = e_sq[b] + (e if ok else 0.0) ** 2
+        steps_out[b] = steps[b] + ok
+        peak_slip_out[b] = _fmax(peak_slip[b], slip)
 
 
 def rms_lateral_error(m: Margins) -> np.ndarray:
