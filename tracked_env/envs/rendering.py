@@ -28,7 +28,7 @@ PX_PER_M = 10.0
 TRACK_DRAW_WIDTH = 0.45
 HULL_OVERHANG = 0.9
 #: [m] cone spacing drawn along a gate's cone lines, and a cone's drawn radius
-#: (cosmetic: the rule is the footprint against the cone lines, course.cone_strikes)
+#: (cosmetic: the rule is the footprint against the cone lines, ground.edges.cone_strikes)
 CONE_SPACING = 3.0
 CONE_RADIUS = 0.3
 GRASS = np.array([70, 110, 60], dtype=np.float64)

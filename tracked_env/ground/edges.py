@@ -25,6 +25,15 @@ def departed(courses, s, e, out):
         out[b] = (not gated) and (e[b] > left or e[b] < -right)
 
 
+@njit(cache=True, inline="always")
+def footprint_corner(x, y, cos_yaw, sin_yaw, half_length, half_width, corner):
+    """(x, y) [m] of corner 0-3 of the footprint centred on ``(x, y)``: front left,
+    front right, rear left, rear right (scalars only)."""
+    a = half_length if corner < 2 else -half_length
+    w = half_width if corner % 2 == 0 else -half_width
+    return x + cos_yaw * a - sin_yaw * w, y + sin_yaw * a + cos_yaw * w
+
+
 @njit(cache=True)
 def cone_strikes(courses, x, y, yaw, half_length, half_width, out):
     """Whether a corner of each vehicle's footprint (a ``2 half_length`` by ``2
@@ -35,10 +44,7 @@ def cone_strikes(courses, x, y, yaw, half_length, half_width, out):
         cy, sy = math.cos(yaw[b]), math.sin(yaw[b])
         hit = False
         for corner in range(4):
-            a = half_length if corner < 2 else -half_length
-            w = half_width if corner % 2 == 0 else -half_width
-            px = x[b] + cy * a - sy * w
-            py = y[b] + sy * a + cy * w
+            px, py = footprint_corner(x[b], y[b], cy, sy, half_length, half_width, corner)
             s, e, _, _ = project(c, px, py)
             left, right, gated = edges_at(c, s)
             if gated and 0.0 <= s < c[LENGTH] and (e > left or e < -right):
@@ -84,10 +90,7 @@ def cone_clearance(courses, x, y, yaw, half_length, half_width, out, per_gate):
         per_gate[b, :] = math.inf
         least = math.inf
         for corner in range(4):
-            a = half_length if corner < 2 else -half_length
-            w = half_width if corner % 2 == 0 else -half_width
-            px = x[b] + cy * a - sy * w
-            py = y[b] + sy * a + cy * w
+            px, py = footprint_corner(x[b], y[b], cy, sy, half_length, half_width, corner)
             s, e, _, _ = project(c, px, py)
             left, right, gate = gate_at(c, s)
             if gate >= 0 and 0.0 <= s < c[LENGTH]:
