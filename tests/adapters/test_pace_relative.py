@@ -4,6 +4,7 @@ importable without SB3; stacked as a CleanRL user stacks it (the docs' example).
 
 from __future__ import annotations
 
+import importlib
 import re
 import subprocess
 import sys
@@ -169,3 +170,16 @@ def test_the_vector_wrapper_equals_the_single_one_through_autoresets():
         np.testing.assert_array_equal(a_term | a_trunc, b_term | b_trunc)
         episodes += int((a_term | a_trunc).sum())
     assert episodes >= n  # through autoresets, not one episode each
+
+
+def test_the_deprecated_names_are_the_wrapper():
+    """The names older RL Zoo files and the shipped models' config.yml record still
+    import, as the one class, and select the pace-relative action when loading a run."""
+    from agents.pace_action import PaceResidual
+    from tracked_env.adapters.pace_relative import WRAPPERS
+    from tracked_env.wrappers import PaceRelativeAction as Old
+
+    assert Old is PaceRelativeAction and PaceResidual is PaceRelativeAction
+    for name in WRAPPERS:
+        module, _, attr = name.rpartition(".")
+        assert getattr(importlib.import_module(module), attr) is PaceRelativeAction
