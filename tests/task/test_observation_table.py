@@ -58,7 +58,7 @@ def hand_built(cfg, seed: int = 0):
         cone_strike=np.zeros(N, dtype=bool),
         had_strike=np.zeros(N, dtype=bool),
         is_success=np.zeros(N, dtype=bool),
-        **fresh_margins(N)._asdict(),
+        margins=fresh_margins(N),
         reward=RewardTerms(*(take(N) for _ in RewardTerms._fields)),
         friction=objects([{}, {}, {}]),
     )

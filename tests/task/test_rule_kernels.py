@@ -34,6 +34,7 @@ from tracked_env.task import (
 from tracked_env.task.actions import command, gear_arrays, steer_fractions
 from tracked_env.task.info import info_blocks
 from tracked_env.task.loss_of_control import LOC_KINDS, loss_of_control
+from tracked_env.task.margins import Margins
 from tracked_env.task.observation import ObsPlan, ObsRow
 from tracked_env.task.state import objects
 
@@ -152,12 +153,12 @@ def batch_info_twin(states, outputs, sim_time, ep, controls, slip_limit):
         "failure": failure,
         "is_success": ep.is_success.copy(),
         "cost": (ep.loss_of_control != None).astype(np.float64),  # noqa: E711
-        "cone_clearance": ep.cone_clearance.copy(),
-        "gate_clearance": ep.gate_clearance.copy(),
-        "peak_lateral_error": ep.peak_lateral_error.copy(),
-        "rms_lateral_error": np.sqrt(ep.lateral_error_sq / np.maximum(ep.steps, 1)),
-        "peak_side_slip": ep.peak_side_slip.copy(),
-        "side_slip_ratio": ep.peak_side_slip / slip_limit,
+        "cone_clearance": ep.margins.cone_clearance.copy(),
+        "gate_clearance": ep.margins.gate_clearance.copy(),
+        "peak_lateral_error": ep.margins.peak_lateral_error.copy(),
+        "rms_lateral_error": np.sqrt(ep.margins.lateral_error_sq / np.maximum(ep.margins.steps, 1)),
+        "peak_side_slip": ep.margins.peak_side_slip.copy(),
+        "side_slip_ratio": ep.margins.peak_side_slip / slip_limit,
     }
     if controls:
         info.update(gear=ep.gear.copy(), steer=ep.steer.copy(), throttle=ep.throttle.copy())
@@ -243,12 +244,14 @@ def random_episode(rng, cfg, states, n=N):
         cone_strike=rng.random(n) < 0.3,
         had_strike=rng.random(n) < 0.3,
         is_success=rng.random(n) < 0.3,
-        cone_clearance=np.where(rng.random(n) < 0.3, np.inf, rng.normal(0.2, 0.3, n)),
-        gate_clearance=np.where(rng.random((n, C.MAX_GATES)) < 0.5, np.inf, 0.4),
-        peak_lateral_error=rng.uniform(0.0, 3.0, n),
-        lateral_error_sq=rng.uniform(0.0, 9.0, n),
-        steps=rng.integers(0, 3, n),
-        peak_side_slip=rng.uniform(0.0, 1.0, n),
+        margins=Margins(
+            cone_clearance=np.where(rng.random(n) < 0.3, np.inf, rng.normal(0.2, 0.3, n)),
+            gate_clearance=np.where(rng.random((n, C.MAX_GATES)) < 0.5, np.inf, 0.4),
+            peak_lateral_error=rng.uniform(0.0, 3.0, n),
+            lateral_error_sq=rng.uniform(0.0, 9.0, n),
+            steps=rng.integers(0, 3, n),
+            peak_side_slip=rng.uniform(0.0, 1.0, n),
+        ),
         reward=RewardTerms(*(rng.normal(0.0, 1.0, n) for _ in RewardTerms._fields)),
         friction=objects([{} for _ in range(n)]),
     )

@@ -15,8 +15,8 @@ RENDER_MODES = ["rgb_array"]
 #: variation"). The start within 0.15 m and 0.6 deg of the entry lane's centreline
 #: (assumed: inside the entry lane's 0.235 m clearance each side for the 2.2 m hull).
 #: The pace and entry speed within +-3.75%: ISO 3888's +-3 km/h tolerance about its
-#: 80 km/h entry speed. The friction within +-5% of the condition's: assumed, the
-#: day-to-day drift of a dry test pad (ISO 3888 asks only for a dry, even surface).
+#: 80 km/h entry speed. The friction within +-5% of the condition's: assumed (ISO 3888
+#: asks only for a dry, even surface), inside UN R117's 4% track-test variation.
 COURSE_KWARGS = {"course": "s_bend"}
 LANE_CHANGE_KWARGS = {
     "course": "lane_change",

@@ -25,7 +25,7 @@ from .episode import Settler, sample_episode
 from .gates import cone_margins, road_departures
 from .info import InfoBlocks, info_blocks
 from .loss_of_control import loss_of_control
-from .margins import Margins, step_margins
+from .margins import step_margins
 from .observation import ObsPlan, observation_rows
 from .outcome import judge_step
 from .reward import reward_terms
@@ -127,22 +127,15 @@ class DrivingTask:
             cfg,
             end.first_strike,
         )
-        was = Margins(
-            ep.cone_clearance, ep.gate_clearance, ep.peak_lateral_error,
-            ep.lateral_error_sq, ep.steps, ep.peak_side_slip,
-        )  # fmt: skip
-        now = step_margins(was, where.lateral_error, self.batch.states, out, cone, cfg.events)
+        margins = step_margins(
+            ep.margins, where.lateral_error, self.batch.states, out, cone, cfg.events
+        )
         self.state = ep._replace(
             progress=where.progress,
             lateral_error=where.lateral_error,
             heading_error=where.heading_error,
             curvature=where.curvature,
-            cone_clearance=now.cone_clearance,
-            gate_clearance=now.gate_clearance,
-            peak_lateral_error=now.peak_lateral_error,
-            lateral_error_sq=now.lateral_error_sq,
-            steps=now.steps,
-            peak_side_slip=now.peak_side_slip,
+            margins=margins,
             gear=ep.gear if cmd.gear is None else cmd.gear,
             steer=ep.steer if cmd.steer is None else cmd.steer,
             throttle=ep.throttle if cmd.throttle is None else cmd.throttle,

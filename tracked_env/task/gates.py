@@ -25,30 +25,21 @@ class ConeMargins(NamedTuple):
 
 def road_departures(courses: np.ndarray, where: CoursePosition) -> np.ndarray:
     """(N,) bool: the centre of mass beyond the edge of an ungated piece (a gated
-    section's cone lines are the footprint's, :func:`cone_strikes`)."""
+    section's cone lines are the footprint's, :func:`cone_margins`)."""
     out = np.empty(courses.shape[0], dtype=np.bool_)
     C.departed(courses, where.progress, where.lateral_error, out)
     return out
 
 
-def cone_strikes(courses: np.ndarray, states: np.ndarray, vehicle: VehicleParams) -> np.ndarray:
-    """(N,) bool: a corner of the footprint outside a gated section's cone lines.
+def cone_margins(courses: np.ndarray, states: np.ndarray, vehicle: VehicleParams) -> ConeMargins:
+    """The footprint against the cone lines: its signed clearance
+    (:func:`tracked_env.ground.cone_clearance`) and the strikes, where it is negative
+    (exactly :func:`tracked_env.ground.cone_strikes`' rule).
 
     The footprint is the outline on the ground (``vehicle.hull.overall_length`` by
     ``overall_width``), centred on the centre of mass and turned by the yaw; roll and
     pitch are ignored (they tilt the outline by a few centimetres at most).
     """
-    out = np.empty(courses.shape[0], dtype=np.bool_)
-    h = vehicle.hull
-    x, y, yaw = states[:, L.X].copy(), states[:, L.Y].copy(), states[:, L.PSI].copy()
-    C.cone_strikes(courses, x, y, yaw, 0.5 * h.overall_length, 0.5 * h.overall_width, out)
-    return out
-
-
-def cone_margins(courses: np.ndarray, states: np.ndarray, vehicle: VehicleParams) -> ConeMargins:
-    """The footprint of :func:`cone_strikes` against the cone lines: its signed clearance
-    (:func:`tracked_env.ground.cone_clearance`) and the strikes, where it is negative
-    (the same as :func:`cone_strikes`)."""
     n = courses.shape[0]
     clearance, per_gate = np.empty(n), np.empty((n, C.MAX_GATES))
     h = vehicle.hull

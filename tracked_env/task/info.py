@@ -166,7 +166,7 @@ def info_blocks(
     """The ``info`` entries of N vehicles; ``controls`` (the gear action mode) adds
     ``gear``, ``steer`` and ``throttle``; ``side_slip_limit`` [rad] is the spin-out
     threshold that ``side_slip_ratio`` divides by."""
-    s, o = states, outputs
+    s, o, m = states, outputs, ep.margins
     lost = ep.loss_of_control != None  # noqa: E711 (object array of str/None)
     block = np.empty((BLOCK_ROWS, s.shape[0]))
     float_block(
@@ -178,15 +178,15 @@ def info_blocks(
         "cone_strike": ep.cone_strike,
         "failure": failures(ep, lost),
         "is_success": ep.is_success,
-        "cone_clearance": ep.cone_clearance,
-        "peak_lateral_error": ep.peak_lateral_error,
-        "rms_lateral_error": rms_lateral_error(ep),
-        "peak_side_slip": ep.peak_side_slip,
-        "side_slip_ratio": ep.peak_side_slip / side_slip_limit,
+        "cone_clearance": m.cone_clearance,
+        "peak_lateral_error": m.peak_lateral_error,
+        "rms_lateral_error": rms_lateral_error(m),
+        "peak_side_slip": m.peak_side_slip,
+        "side_slip_ratio": m.peak_side_slip / side_slip_limit,
     }
     if controls:
         columns.update(gear=ep.gear, steer=ep.steer, throttle=ep.throttle)
-    rows = {"gate_clearance": ep.gate_clearance}
+    rows = {"gate_clearance": m.gate_clearance}
     return InfoBlocks(block, columns, TEMPLATES[bool(controls)], rows)
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from .. import ground as C
 from .course_position import CoursePosition
-from .margins import fresh_margins
+from .margins import Margins, fresh_margins
 from .reward import RewardTerms
 
 
@@ -36,13 +36,7 @@ class EpisodeState(NamedTuple):
     cone_strike: np.ndarray  # (N,) bool: the footprint left a gate's cone lines this step
     had_strike: np.ndarray  # (N,) bool: a cone struck at some step of this episode
     is_success: np.ndarray  # (N,) bool: reached the end, never out of control, no cone hit
-    # the running margins (margins.py's Margins, its fields in its order)
-    cone_clearance: np.ndarray  # (N,) [m] least signed clearance to a gate's cone lines
-    gate_clearance: np.ndarray  # (N, MAX_GATES) [m] each gate's; +inf: not reached
-    peak_lateral_error: np.ndarray  # (N,) [m] max |lateral error| over the steps
-    lateral_error_sq: np.ndarray  # (N,) [m^2] sum of the steps' squared lateral errors
-    steps: np.ndarray  # (N,) int control steps taken
-    peak_side_slip: np.ndarray  # (N,) [rad] max substep |side slip| above the minimum speed
+    margins: Margins  # the episode's running margins so far, each (N,) or (N, MAX_GATES)
     reward: RewardTerms  # the last step's reward terms, each (N,)
     friction: np.ndarray  # (N,) object: the episode's friction description (dict)
 
@@ -89,7 +83,7 @@ def episode_start(
         cone_strike=np.zeros(k, dtype=bool),
         had_strike=np.zeros(k, dtype=bool),
         is_success=np.zeros(k, dtype=bool),
-        **fresh_margins(k)._asdict(),
+        margins=fresh_margins(k),
         reward=RewardTerms.zeros(k),
         friction=friction,
     )
@@ -110,6 +104,9 @@ def with_rows(state: EpisodeState, idx: np.ndarray, rows: EpisodeState) -> Episo
         out[idx] = new
         return out
 
-    fields = {f: put(getattr(state, f), getattr(rows, f)) for f in EpisodeState._fields[:-2]}
+    fields = {f: put(getattr(state, f), getattr(rows, f)) for f in EpisodeState._fields[:-3]}
+    margins = Margins(*(put(a, b) for a, b in zip(state.margins, rows.margins, strict=True)))
     reward = RewardTerms(*(put(a, b) for a, b in zip(state.reward, rows.reward, strict=True)))
-    return EpisodeState(**fields, reward=reward, friction=put(state.friction, rows.friction))
+    return EpisodeState(
+        **fields, margins=margins, reward=reward, friction=put(state.friction, rows.friction)
+    )
